@@ -1,0 +1,40 @@
+# Common compile settings and helpers shared by every stage.
+
+add_library(stereotrack_build_flags INTERFACE)
+target_compile_options(stereotrack_build_flags INTERFACE
+  -Wall -Wextra -Wnon-virtual-dtor -Wimplicit-fallthrough
+  $<$<BOOL:${STEREOTRACK_WERROR}>:-Werror>)
+
+if(STEREOTRACK_SANITIZE)
+  target_compile_options(stereotrack_build_flags INTERFACE
+    -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(stereotrack_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# st_add_library(<name> SOURCES ... [DEPS ...])
+# A stage library: target stereotrack_<name>, alias st::<name>, public include root src/.
+function(st_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(stereotrack_${name} STATIC ${ARG_SOURCES})
+  add_library(st::${name} ALIAS stereotrack_${name})
+  target_include_directories(stereotrack_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
+  target_link_libraries(stereotrack_${name} PUBLIC ${ARG_DEPS} PRIVATE stereotrack_build_flags
+    ${ARG_PRIVATE_DEPS})
+endfunction()
+
+# st_add_test(<name> SOURCES ... [DEPS ...] LABELS ... [TIMEOUT s] [ARGS ...])
+# A GoogleTest executable registered with ctest. Labels: unit, differential, vm, gige,
+# accuracy, integration, slow. Exit code 77 means "skipped" (device or data absent).
+function(st_add_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS;ARGS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main
+    stereotrack_build_flags)
+  add_test(NAME ${name} COMMAND ${name} ${ARG_ARGS})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+    SKIP_RETURN_CODE 77)
+endfunction()
