@@ -8,10 +8,12 @@ file(MAKE_DIRECTORY ${STEREOTRACK_TEST_DATA_DIR})
 set(STEREOTRACK_OPENCV_SAMPLES /usr/share/doc/opencv-doc/examples/data CACHE PATH
     "OpenCV sample data folder")
 
-# One folder per stage or kind of test; each owns its CMakeLists.txt.
-set(STEREOTRACK_TEST_DIRS core vision capture gpio track stereo link render app vm bench fuzz
-    accuracy)
-foreach(dir IN LISTS STEREOTRACK_TEST_DIRS)
+# Every sub-folder with a CMakeLists.txt is a group of tests (one per stage or kind:
+# core, vision, capture, vm, gige, track, stereo, link, app, bench, fuzz, ...).
+file(GLOB test_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT test_dirs)
+foreach(dir IN LISTS test_dirs)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
