@@ -18,6 +18,7 @@ option(STEREOTRACK_WITH_OPENCV "Build the parts that use OpenCV" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(StereotrackTargets)
+include(StereotrackVm)
 include(GNUInstallDirs)
 
 if(STEREOTRACK_WITH_OPENCV)
