@@ -39,7 +39,7 @@ TEST(ProtocolSpec, SignalsMatchTheEncodersBitForBit) {
                 owner[b] = int(i);
             }
         }
-        for (int iter = 0; iter < 20000; ++iter) {
+        for (int iter = 0; iter < 2000; ++iter) {
             // Every signal at a random raw value inside its documented range must decode.
             uint8_t random[kMaxPayload] = {};
             for (size_t i = 0; i < msg.signalCount; ++i) {

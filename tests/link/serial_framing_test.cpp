@@ -24,7 +24,9 @@ std::string cobs(const std::string& hex) {
     std::vector<uint8_t> back(in.size() + 1);
     const int m = cobsDecode(out.data(), n, back.data(), back.size());
     EXPECT_EQ(m, int(in.size()));
-    EXPECT_EQ(0, memcmp(back.data(), in.data(), in.size()));
+    if (!in.empty()) {
+        EXPECT_EQ(0, memcmp(back.data(), in.data(), in.size()));
+    }
     return hexify(out.data(), n);
 }
 
