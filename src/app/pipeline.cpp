@@ -1,0 +1,338 @@
+#include "app/pipeline.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <pthread.h>
+#include <sched.h>
+
+#include "app/log.h"
+#include "core/clock.h"
+
+namespace st {
+
+Pipeline::Pipeline(const PipelineOptions& options,
+                   std::array<std::unique_ptr<FrameSource>, 2> sources,
+                   std::unique_ptr<PairProcessor> processor,
+                   std::vector<std::unique_ptr<PoseSink>> sinks)
+    : options_(options),
+      processor_(std::move(processor)),
+      sinks_(std::move(sinks)),
+      toOutput_(size_t(options.outputQueueDepth)),
+      sinkWritten_(std::make_unique<std::atomic<uint64_t>[]>(sinks_.size() + 1)),
+      sinkErrors_(std::make_unique<std::atomic<uint64_t>[]>(sinks_.size() + 1)) {
+    for (int i = 0; i < 2; ++i) cameras_[i] = std::make_unique<Camera>(std::move(sources[i]), options.queueDepth);
+}
+
+Pipeline::~Pipeline() {
+    stop();
+    delete pendingProcessor_.exchange(nullptr);
+    delete retiredProcessor_.exchange(nullptr);
+}
+
+int Pipeline::start() {
+    for (int i = 0; i < 2; ++i) {
+        const int r = cameras_[i]->source->start();
+        if (r < 0) {
+            ST_LOG_ERROR("camera %.*s: cannot start: %s", int(cameras_[i]->source->name().size()),
+                         cameras_[i]->source->name().data(), strerror(-r));
+            for (int j = 0; j < i; ++j) cameras_[j]->source->stop();
+            return r;
+        }
+    }
+    started_ = true;
+    stopRequested_ = false;
+    for (int i = 0; i < 2; ++i) {
+        cameras_[i]->running = true;
+        cameras_[i]->thread = std::thread([this, i] { captureLoop(i); });
+    }
+    processingThread_ = std::thread([this] { processingLoop(); });
+    outputThread_ = std::thread([this] { outputLoop(); });
+    return 0;
+}
+
+// Producers bump a counter and wake the consumer; a consumer with nothing to do sleeps
+// on the counter (a futex) instead of polling, so idle threads cost nothing and a new
+// item is picked up within a wake-up latency.
+void Pipeline::wake(std::atomic<uint32_t>& counter) {
+    counter.fetch_add(1, std::memory_order_release);
+    counter.notify_one();
+}
+
+void Pipeline::sleepUntilWoken(std::atomic<uint32_t>& counter, uint32_t seen) {
+    if (stopRequested_.load(std::memory_order_relaxed)) return;
+    counter.wait(seen, std::memory_order_acquire);
+}
+
+void Pipeline::stop() {
+    if (!started_) return;
+    stopRequested_ = true;
+    wake(processingWake_);
+    wake(outputWake_);
+    if (processingThread_.joinable()) processingThread_.join();
+    if (outputThread_.joinable()) outputThread_.join();
+    for (auto& c : cameras_)
+        if (c->thread.joinable()) c->thread.join();
+    for (auto& c : cameras_) c->source->stop();
+    started_ = false;
+}
+
+void Pipeline::replaceProcessor(std::unique_ptr<PairProcessor> processor) {
+    delete retiredProcessor_.exchange(nullptr);
+    delete pendingProcessor_.exchange(processor.release());
+}
+
+void Pipeline::applyThreadSettings(const char* name, int cpu) {
+    pthread_setname_np(pthread_self(), name);
+    if (cpu >= 0) {
+        cpu_set_t set;
+        CPU_ZERO(&set);
+        CPU_SET(cpu, &set);
+        const int r = pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+        if (r != 0) ST_LOG_WARNING("%s: cannot pin to CPU %d: %s", name, cpu, strerror(r));
+    }
+    if (options_.realtimePriority > 0) {
+        sched_param param{};
+        param.sched_priority = options_.realtimePriority;
+        const int r = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+        if (r != 0)
+            ST_LOG_WARNING("%s: cannot use SCHED_FIFO priority %d: %s (needs CAP_SYS_NICE or "
+                           "LimitRTPRIO); running at normal priority", name, options_.realtimePriority,
+                           strerror(r));
+    }
+}
+
+// Capture thread: the only user of its FrameSource. Hands frames to processing and
+// releases the ones that come back or that a full queue pushed out.
+void Pipeline::captureLoop(int side) {
+    Camera& cam = *cameras_[side];
+    applyThreadSettings(side == 0 ? "st-capture-l" : "st-capture-r", options_.captureCpu[side]);
+    Frame frame;
+    while (!stopRequested_.load(std::memory_order_relaxed)) {
+        Frame done;
+        while (cam.returned.pop(done)) cam.source->release(done);
+        if (!cam.running.load(std::memory_order_relaxed)) {
+            // end of a finite stream: keep releasing returned frames until stopped
+            struct timespec ts{0, 2'000'000};
+            nanosleep(&ts, nullptr);
+            continue;
+        }
+        const int r = cam.source->next(frame, options_.nextTimeoutMs);
+        if (r == 0) {
+            if (frame.handoverNs == 0) frame.handoverNs = monotonicNs();
+            cam.deviceLost.store(false, std::memory_order_relaxed);
+            if (auto dropped = cam.toProcessing.push(frame)) cam.source->release(*dropped);
+            wake(processingWake_);
+        } else if (r == -EPIPE) {
+            cam.running.store(false, std::memory_order_release);
+            wake(processingWake_);
+        } else if (r == -ENODEV) {
+            if (!cam.deviceLost.exchange(true))
+                ST_LOG_WARNING("camera %.*s: device lost; reconnecting", int(cam.source->name().size()),
+                               cam.source->name().data());
+        } else if (r != -ETIMEDOUT) {
+            ST_LOG_DEBUG("camera %.*s: next() = %d", int(cam.source->name().size()), cam.source->name().data(), r);
+        }
+    }
+    // Processing has stopped (it is joined first): everything still queued comes back here.
+    Frame rest;
+    while (cam.toProcessing.pop(rest)) cam.source->release(rest);
+    while (cam.returned.pop(rest)) cam.source->release(rest);
+}
+
+void Pipeline::giveBack(int side, const Frame& frame) {
+    // The return queue holds more than can be outstanding, so it never drops.
+    if (auto lost = cameras_[side]->returned.push(frame))
+        ST_LOG_ERROR("internal: frame return queue overflow");
+}
+
+// Processing thread: pairs frames by nearest timestamp and runs the processor. A frame
+// waits for its partner only until a newer frame of its own side arrives or the other
+// side's newest frame is more than the tolerance past it.
+void Pipeline::processingLoop() {
+    applyThreadSettings("st-process", options_.processingCpu);
+    std::array<Frame, 2> pending;
+    std::array<bool, 2> has{false, false};
+    PoseBatch batch;
+    uint64_t sequence = 0;
+    uint32_t seen = processingWake_.load(std::memory_order_acquire);
+    while (!stopRequested_.load(std::memory_order_relaxed)) {
+        if (PairProcessor* p = pendingProcessor_.exchange(nullptr)) {
+            delete retiredProcessor_.exchange(processor_.release());
+            processor_.reset(p);
+        }
+        bool progress = false;
+        for (int side = 0; side < 2; ++side) {
+            Frame f;
+            if (!cameras_[side]->toProcessing.pop(f)) continue;
+            progress = true;
+            if (has[side]) {
+                giveBack(side, pending[side]);
+                unpaired_.fetch_add(1, std::memory_order_relaxed);
+            }
+            pending[side] = f;
+            has[side] = true;
+        }
+        if (has[0] && has[1]) {
+            const int64_t skew = pending[1].timestampNs - pending[0].timestampNs;
+            if (std::llabs(skew) <= options_.pairToleranceNs) {
+                const int64_t t0 = monotonicNs();
+                batch.count = 0;
+                batch.pairSequence = sequence++;
+                batch.leftSequence = pending[0].sequence;
+                batch.rightSequence = pending[1].sequence;
+                batch.timestampNs = pending[0].timestampNs;
+                batch.handoverNs = std::min(pending[0].handoverNs, pending[1].handoverNs);
+                if (processor_) processor_->process(pending[0], pending[1], batch);
+                batch.processedNs = monotonicNs();
+                processTime_.record(batch.processedNs - t0);
+                pairs_.fetch_add(1, std::memory_order_relaxed);
+                (void)toOutput_.push(batch);  // a dropped batch is counted by the queue
+                wake(outputWake_);
+                for (int side = 0; side < 2; ++side) {
+                    giveBack(side, pending[side]);
+                    has[side] = false;
+                }
+            } else {
+                const int older = skew > 0 ? 0 : 1;  // the older frame can no longer pair
+                giveBack(older, pending[older]);
+                has[older] = false;
+                unpaired_.fetch_add(1, std::memory_order_relaxed);
+            }
+        }
+        const bool ended = !cameras_[0]->running.load(std::memory_order_acquire) ||
+                           !cameras_[1]->running.load(std::memory_order_acquire);
+        if (!progress && ended && cameras_[0]->toProcessing.size() == 0 &&
+            cameras_[1]->toProcessing.size() == 0) {
+            for (int side = 0; side < 2; ++side)
+                if (has[side]) {
+                    giveBack(side, pending[side]);
+                    has[side] = false;
+                    unpaired_.fetch_add(1, std::memory_order_relaxed);
+                }
+            if (!processingDone_.exchange(true, std::memory_order_acq_rel)) wake(outputWake_);
+        }
+        if (!progress) sleepUntilWoken(processingWake_, seen);
+        seen = processingWake_.load(std::memory_order_acquire);
+    }
+    for (int side = 0; side < 2; ++side)
+        if (has[side]) giveBack(side, pending[side]);
+}
+
+void Pipeline::outputLoop() {
+    applyThreadSettings("st-output", options_.outputCpu);
+    PoseBatch batch;
+    for (;;) {
+        const uint32_t seen = outputWake_.load(std::memory_order_acquire);
+        if (!toOutput_.pop(batch)) {
+            if (stopRequested_.load(std::memory_order_relaxed)) break;
+            if (processingDone_.load(std::memory_order_acquire) && toOutput_.size() == 0)
+                finished_.store(true, std::memory_order_release);
+            sleepUntilWoken(outputWake_, seen);
+            continue;
+        }
+        bool ok = true;
+        for (size_t i = 0; i < sinks_.size(); ++i) {
+            if (sinks_[i]->write(batch) < 0) {
+                sinkErrors_[i].fetch_add(1, std::memory_order_relaxed);
+                ok = false;
+            } else {
+                sinkWritten_[i].fetch_add(1, std::memory_order_relaxed);
+            }
+        }
+        const int64_t now = monotonicNs();
+        latency_.record(now - batch.handoverNs);
+        lastOutputNs_.store(now, std::memory_order_relaxed);
+        batchesOut_.fetch_add(1, std::memory_order_relaxed);
+        if (!ok) outputErrors_.fetch_add(1, std::memory_order_relaxed);
+    }
+}
+
+PipelineStats Pipeline::stats() const {
+    PipelineStats s;
+    for (int i = 0; i < 2; ++i) {
+        const Camera& c = *cameras_[i];
+        s.cameras[i].name = std::string(c.source->name());
+        s.cameras[i].source = c.source->counters();
+        s.cameras[i].queueDrops = c.toProcessing.drops();
+        s.cameras[i].running = c.running.load(std::memory_order_relaxed);
+        s.cameras[i].deviceLost = c.deviceLost.load(std::memory_order_relaxed);
+    }
+    s.pairs = pairs_.load(std::memory_order_relaxed);
+    s.unpaired = unpaired_.load(std::memory_order_relaxed);
+    s.outputQueueDrops = toOutput_.drops();
+    s.batchesOut = batchesOut_.load(std::memory_order_relaxed);
+    s.outputErrors = outputErrors_.load(std::memory_order_relaxed);
+    for (size_t i = 0; i < sinks_.size(); ++i)
+        s.sinks.push_back({std::string(sinks_[i]->name()), sinkWritten_[i].load(std::memory_order_relaxed),
+                           sinkErrors_[i].load(std::memory_order_relaxed), sinks_[i]->dropped()});
+    s.lastOutputNs = lastOutputNs_.load(std::memory_order_relaxed);
+    s.latencyP50Ns = latency_.quantileNs(0.5);
+    s.latencyP99Ns = latency_.quantileNs(0.99);
+    s.latencyMaxNs = latency_.maxNs();
+    s.latencySamples = latency_.count();
+    s.processP50Ns = processTime_.quantileNs(0.5);
+    s.processP99Ns = processTime_.quantileNs(0.99);
+    return s;
+}
+
+namespace {
+uint64_t framesDropped(const PipelineStats& s) {
+    uint64_t d = s.outputQueueDrops;
+    for (const auto& c : s.cameras) d += c.queueDrops + c.source.dropped;
+    return d;
+}
+}  // namespace
+
+std::string statusLine(const PipelineStats& now, const PipelineStats& before, double seconds) {
+    const double fps = seconds > 0 ? double(now.batchesOut - before.batchesOut) / seconds : 0;
+    char text[256];
+    if (now.batchesOut == before.batchesOut) {
+        snprintf(text, sizeof text, "no frames (%s%s); pairs %llu, drops %llu",
+                 now.cameras[0].deviceLost || now.cameras[1].deviceLost ? "camera lost" : "waiting",
+                 !now.cameras[0].running || !now.cameras[1].running ? ", end of stream" : "",
+                 (unsigned long long)now.pairs, (unsigned long long)framesDropped(now));
+    } else {
+        snprintf(text, sizeof text, "%.1f fps; latency p50 %.2f ms p99 %.2f ms; drops %llu; unpaired %llu",
+                 fps, double(now.latencyP50Ns) / 1e6, double(now.latencyP99Ns) / 1e6,
+                 (unsigned long long)framesDropped(now), (unsigned long long)now.unpaired);
+    }
+    return text;
+}
+
+std::string statusJson(const PipelineStats& s, double fps) {
+    std::string out;
+    char buf[512];
+    snprintf(buf, sizeof buf, "{\"fps\":%.2f,\"pairs\":%llu,\"unpaired\":%llu,\"batches_out\":%llu,"
+             "\"output_queue_drops\":%llu,\"output_errors\":%llu,"
+             "\"latency_us\":{\"p50\":%.1f,\"p99\":%.1f,\"max\":%.1f,\"samples\":%llu},"
+             "\"process_us\":{\"p50\":%.1f,\"p99\":%.1f},\"cameras\":[",
+             fps, (unsigned long long)s.pairs, (unsigned long long)s.unpaired,
+             (unsigned long long)s.batchesOut, (unsigned long long)s.outputQueueDrops,
+             (unsigned long long)s.outputErrors, double(s.latencyP50Ns) / 1e3,
+             double(s.latencyP99Ns) / 1e3, double(s.latencyMaxNs) / 1e3,
+             (unsigned long long)s.latencySamples, double(s.processP50Ns) / 1e3, double(s.processP99Ns) / 1e3);
+    out += buf;
+    for (int i = 0; i < 2; ++i) {
+        const CameraStats& c = s.cameras[i];
+        snprintf(buf, sizeof buf, "%s{\"name\":\"%s\",\"delivered\":%llu,\"dropped\":%llu,\"errors\":%llu,"
+                 "\"reconnects\":%llu,\"queue_drops\":%llu,\"streaming\":%s,\"device_lost\":%s}",
+                 i ? "," : "", c.name.c_str(), (unsigned long long)c.source.delivered,
+                 (unsigned long long)c.source.dropped, (unsigned long long)c.source.errors,
+                 (unsigned long long)c.source.reconnects, (unsigned long long)c.queueDrops,
+                 c.running ? "true" : "false", c.deviceLost ? "true" : "false");
+        out += buf;
+    }
+    out += "],\"sinks\":[";
+    for (size_t i = 0; i < s.sinks.size(); ++i) {
+        snprintf(buf, sizeof buf, "%s{\"name\":\"%s\",\"written\":%llu,\"errors\":%llu,\"dropped\":%llu}",
+                 i ? "," : "", s.sinks[i].name.c_str(), (unsigned long long)s.sinks[i].written,
+                 (unsigned long long)s.sinks[i].errors, (unsigned long long)s.sinks[i].dropped);
+        out += buf;
+    }
+    out += "]}";
+    return out;
+}
+
+}  // namespace st

@@ -1,0 +1,14 @@
+if(NOT TARGET st::app)
+  return()
+endif()
+st_add_test(app_unit_test
+  SOURCES drop_oldest_queue_test.cpp latency_histogram_test.cpp config_test.cpp text_sinks_test.cpp
+  DEPS st::app LABELS unit)
+
+# The daemon as a process: sd_notify protocol, reloads, signals, malformed configs.
+st_add_test(app_daemon_test SOURCES daemon_notify_test.cpp bad_config_test.cpp
+  DEPS st::core LABELS integration TIMEOUT 60)
+target_compile_definitions(app_daemon_test PRIVATE
+  STEREOTRACKD_PATH="$<TARGET_FILE:stereotrackd>"
+  STEREOTRACK_APP_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+add_dependencies(app_daemon_test stereotrackd)
