@@ -21,9 +21,18 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
 set(ENV{PKG_CONFIG_LIBDIR} /usr/lib/${ST_CROSS_TRIPLE}/pkgconfig:/usr/share/pkgconfig)
 set(ENV{PKG_CONFIG_PATH} "")
 
-# Cross-built test programs run on the host under qemu-user; -L points the emulated
-# dynamic loader at the target's libc (its ld.so lives under /usr/<triple>/lib).
+# Cross-built test programs run on the host under qemu-user; -L is where the emulated
+# program's absolute paths (its dynamic loader /lib/ld-linux-*.so) are looked up first.
+# When the multiarch libc6:<arch> is installed (the -dev:<arch> packages pull it in),
+# its loader and libc are used as on the board ("-L /"). The cross toolchain's own copy
+# under /usr/<triple> is a different Debian build (2.36-8cross1 vs 2.36-9+deb12uN):
+# pairing that loader with the multiarch libc.so crashed every armhf program that
+# started a thread, so /usr/<triple> is used only when no multiarch libc is there.
 find_program(ST_QEMU_PROGRAM ${ST_QEMU})
 if(ST_QEMU_PROGRAM)
-  set(CMAKE_CROSSCOMPILING_EMULATOR ${ST_QEMU_PROGRAM} -L /usr/${ST_CROSS_TRIPLE})
+  if(EXISTS /lib/${ST_CROSS_TRIPLE}/libc.so.6)
+    set(CMAKE_CROSSCOMPILING_EMULATOR ${ST_QEMU_PROGRAM} -L /)
+  else()
+    set(CMAKE_CROSSCOMPILING_EMULATOR ${ST_QEMU_PROGRAM} -L /usr/${ST_CROSS_TRIPLE})
+  endif()
 endif()
