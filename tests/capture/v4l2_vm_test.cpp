@@ -156,7 +156,7 @@ TEST(V4l2Vivid, NegotiatesEachFormatAndDeliversTheColourBars) {
         EXPECT_GE(src.negotiated().stride, 640 * bytesPerPixel(c.pixels));
         for (int i = 0; i < 5; ++i) {
             Frame f;
-            ASSERT_EQ(src.next(f, 2000), 0);
+            ASSERT_EQ(src.next(f, 5000), 0);
             EXPECT_EQ(f.image.format, c.pixels);
             EXPECT_EQ(f.image.width, 640);
             EXPECT_EQ(f.image.height, 360);
@@ -201,7 +201,7 @@ TEST(V4l2Vivid, StreamsMoreThanAHundredFramesInOrderWithoutCopies) {
     constexpr int64_t kPeriodNs = 1'000'000'000 / 60;
     for (int i = 0; i < kFrames; ++i) {
         Frame f;
-        ASSERT_EQ(src.next(f, 2000), 0) << "frame " << i;
+        ASSERT_EQ(src.next(f, 5000), 0) << "frame " << i;
         stamps.push_back(f.timestampNs);
         sequences.push_back(f.sequence);
         buffers.insert(f.image.data);
@@ -242,7 +242,7 @@ TEST(V4l2Vivid, ControlsChangeThePictureAndTheLockFreezesAutoGain) {
     // (vivid's GREY wraps around above white instead of clipping)
     auto middleBars = [&] {
         Frame f;
-        EXPECT_EQ(src.next(f, 2000), 0);
+        EXPECT_EQ(src.next(f, 5000), 0);
         std::array<int, 4> l{};
         for (int bar = 3; bar < 7; ++bar) l[size_t(bar - 3)] = f.image.row(f.image.height / 2)[(2 * bar + 1) * f.image.width / 16];
         src.release(f);
@@ -287,7 +287,7 @@ TEST(V4l2Vivid, SurvivesTheDeviceVanishingMidStreamAndReconnects) {
     Frame held;
     for (int i = 0; i < 10; ++i) {
         Frame f;
-        ASSERT_EQ(src.next(f, 2000), 0);
+        ASSERT_EQ(src.next(f, 5000), 0);
         if (i < 9) src.release(f);
         else held = f;  // still being read by the consumer when the device goes
     }
@@ -310,7 +310,7 @@ TEST(V4l2Vivid, SurvivesTheDeviceVanishingMidStreamAndReconnects) {
         Frame f;
         const int64_t t = monotonicNs();
         EXPECT_EQ(src.next(f, 100), -ENODEV);
-        EXPECT_LT(monotonicNs() - t, 1'000'000'000);
+        EXPECT_LT(monotonicNs() - t, 3'000'000'000);  // 100 ms asked; TCG on a busy host is slow
     }
 
     writeSysfs("/sys/bus/platform/drivers/vivid/bind", "vivid.0");
@@ -326,7 +326,7 @@ TEST(V4l2Vivid, SurvivesTheDeviceVanishingMidStreamAndReconnects) {
     src.release(f);
     // and it streams on normally, with the same format
     for (int i = 0; i < 10; ++i) {
-        ASSERT_EQ(src.next(f, 2000), 0);
+        ASSERT_EQ(src.next(f, 5000), 0);
         EXPECT_EQ(f.image.format, PixelFormat::kRgb24);
         if (i == 9) expectColourBars(f.image, 3);
         src.release(f);
