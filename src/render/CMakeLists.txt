@@ -13,3 +13,7 @@ if(STEREOTRACK_WITH_OPENCV)
     stereotrack_build_flags)
   install(TARGETS stereotrack-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+
+# Test infrastructure that must stay quick in the Debug/ASan build too: Eigen at -O0 is
+# some 30x slower, which turned seconds of rendering into minutes. Sanitizers still apply.
+target_compile_options(stereotrack_render PRIVATE $<$<CONFIG:Debug>:-O2>)

@@ -1,5 +1,6 @@
+# About 2 s of CPU (10 s under ASan); the timeout allows for a heavily shared machine.
 st_add_test(render_unit_test SOURCES ray_table_test.cpp renderer_test.cpp scenario_test.cpp
-            DEPS st::render LABELS unit)
+            DEPS st::render LABELS unit TIMEOUT 300)
 if(STEREOTRACK_WITH_OPENCV)
   st_add_test(render_differential_test SOURCES render_differential_test.cpp
               DEPS st::render ${OpenCV_LIBS} LABELS differential)
