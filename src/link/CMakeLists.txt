@@ -4,3 +4,6 @@ add_library(stereotrack_protocol INTERFACE)
 add_library(st::protocol ALIAS stereotrack_protocol)
 target_include_directories(stereotrack_protocol INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
+
+# Host transports (Linux): serial tty and SocketCAN.
+st_add_library(link SOURCES serial_port.cpp line_format.cpp DEPS st::protocol)
