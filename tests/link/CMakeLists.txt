@@ -12,3 +12,14 @@ st_add_test(link_serial_pty_test SOURCES serial_pty_test.cpp line_format_test.cp
   DEPS st::link LABELS integration TIMEOUT 60)
 target_compile_definitions(link_serial_pty_test PRIVATE
   STEREOTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# SocketCAN on a real kernel: vcan0 (classic, MTU 16; vcan defaults to FD), vcan1 (CAN FD, MTU 72), vcan2 (gets a
+# token-bucket qdisc in the test to provoke ENOBUFS), vcan3 (taken down and up).
+if(COMMAND st_add_vm_test)
+  st_add_vm_test(link_can_vm_test SOURCES can_vm_test.cpp
+    DEPS st::link st::core st::firmware_core
+    MODULES vcan sch_tbf
+    SETUP "ip link add dev vcan0 type vcan && ip link set vcan0 mtu 16 && ip link set vcan0 up && ip link add dev vcan1 type vcan && ip link set vcan1 mtu 72 && ip link set vcan1 up && ip link add dev vcan2 type vcan && ip link set vcan2 up && ip link add dev vcan3 type vcan && ip link set vcan3 up"
+    TIMEOUT 240)
+  target_compile_definitions(link_can_vm_test PRIVATE STEREOTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
