@@ -16,11 +16,12 @@ namespace {
 
 std::string composeMessage(const std::string& file, int line, const std::string& key,
                            const std::string& reason) {
+    // Appends only: GCC 12 at -O3 warns falsely (-Wrestrict) on "literal" + std::string.
     std::string m = file;
-    if (line > 0) m += ":" + std::to_string(line);
-    m += ": ";
-    if (!key.empty()) m += "key '" + key + "': ";
-    return m + reason;
+    if (line > 0) m.append(":").append(std::to_string(line));
+    m.append(": ");
+    if (!key.empty()) m.append("key '").append(key).append("': ");
+    return m.append(reason);
 }
 
 bool startsNumber(std::string_view t) {
@@ -328,9 +329,9 @@ void FileStorageWriter::checkKey(std::string_view key) {
 void FileStorageWriter::openKey(std::string_view key) {
     checkKey(key);
     if (format_ == StorageFormat::kXml)
-        out_ += "<" + std::string(key) + ">";
+        out_.append("<").append(key).append(">");
     else
-        out_ += std::string(key) + ": ";
+        out_.append(key).append(": ");
 }
 
 void FileStorageWriter::comment(std::string_view text) {
