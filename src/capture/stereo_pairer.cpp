@@ -215,7 +215,7 @@ void StereoPairer::push(StereoSide side, const Frame& frame) {
         const Frame partner = queues_[index(otherSide(side))].frames[j];
         removeAt(otherSide(side), j);
         commit(side, frame, partner, offsetUsable(frame));
-    } else if (partnerImpossible(side, frame)) {
+    } else if (partnerImpossible(side, frame) || ended_[index(otherSide(side))]) {
         ++counters_.late[index(side)];
         giveBackUnpaired(side, frame);
     } else {
@@ -257,6 +257,20 @@ void StereoPairer::flush() {
         giveBack_(StereoSide::kRight, p.right);
         ++counters_.pairsDropped;
     }
+}
+
+void StereoPairer::endOfStream(StereoSide side) {
+    ended_[index(side)] = true;
+    Queue& q = queues_[index(otherSide(side))];
+    for (int i = 0; i < q.size; ++i) giveBackUnpaired(otherSide(side), q.frames[i]);
+    q.size = 0;
+}
+
+bool StereoPairer::finished() const {
+    if (ended_[0] && ended_[1]) return true;
+    for (int s = 0; s < 2; ++s)
+        if (ended_[s] && queues_[s].size == 0) return true;
+    return false;
 }
 
 void StereoPairer::resyncTrigger() {

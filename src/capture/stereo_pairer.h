@@ -93,6 +93,14 @@ public:
     // Gives back every queued frame (counted as unpaired) and every pair not yet
     // popped (counted as dropped); used at stop and at the end of a replay.
     void flush();
+    // The side's source has ended (end of a replay): frames of the other side that find
+    // no partner among this side's queued frames are given back at once from now on.
+    void endOfStream(StereoSide side);
+    // True once no further pair can form: a side ended and holds no frame any more, or
+    // both sides ended. Pairs not yet popped may remain.
+    bool finished() const;
+    int pendingPairs() const { return pairCount_; }
+
     // Forgets the trigger counter offset (e.g. after a camera reconnected); it is
     // learned again from the next pair matched by timestamp.
     void resyncTrigger();
@@ -140,6 +148,7 @@ private:
     int pairCount_ = 0;
     bool offsetKnown_ = false;
     uint32_t offset_ = 0;  // left trigger - right trigger, modulo 2^32
+    std::array<bool, 2> ended_{};
     bool ruleChanged_ = false;  // offset learned or forgotten: queues need a new look
     int unpairedSinceTriggerPair_ = 0;
     PairingCounters counters_;
