@@ -68,9 +68,12 @@ TEST(StereoReplay, TwoFoldersPairByFrameIndexAndEnd) {
     EXPECT_EQ(n, 29);
     const StereoCounters c = src->counters();
     EXPECT_EQ(c.pairing.pairs, 29u);
-    EXPECT_EQ(c.pairing.unpaired[0], 1u);
+    // Once the right side has ended, left frame 29 can have no partner: whether its
+    // thread read it before the end was seen is a race, but it is never paired.
+    EXPECT_GE(c.left.delivered, 29u);
+    EXPECT_LE(c.left.delivered, 30u);
+    EXPECT_EQ(c.pairing.unpaired[0], c.left.delivered - 29);
     EXPECT_EQ(c.pairing.unpaired[1], 0u);
-    EXPECT_EQ(c.left.delivered, 30u);
     EXPECT_EQ(c.right.delivered, 29u);
     EXPECT_EQ(c.skew.maxNs(), 0);  // one shared epoch: identical timelines
 }
