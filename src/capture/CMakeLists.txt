@@ -8,15 +8,10 @@ st_add_library(capture
   SOURCES skew_stats.cpp stereo_pairer.cpp paired_stereo_source.cpp side_by_side_source.cpp
   DEPS st::core Threads::Threads)
 
-# Replay of recordings as FrameSources / StereoSources (capnet). PGM/PPM folders work
-# in every build; other image formats and video files need OpenCV (imgcodecs, videoio),
-# which cross builds may leave out.
-st_add_library(replay
-  SOURCES netpbm.cpp image_file_decoder.cpp replay_source.cpp image_folder_source.cpp
-          stereo_replay.cpp
-  DEPS st::capture)
-if(STEREOTRACK_WITH_OPENCV)
-  target_sources(stereotrack_replay PRIVATE video_file_source.cpp)
-  target_compile_definitions(stereotrack_replay PRIVATE STEREOTRACK_REPLAY_OPENCV=1)
-  target_link_libraries(stereotrack_replay PRIVATE opencv_core opencv_imgcodecs opencv_videoio)
-endif()
+# Camera backends, each in its own part file so that their owners do not edit one
+# file: v4l2.cmake, libcamera.cmake (capvm); aravis.cmake, replay.cmake (capnet).
+file(GLOB capture_parts ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+list(SORT capture_parts)
+foreach(part IN LISTS capture_parts)
+  include(${part})
+endforeach()
