@@ -6,4 +6,5 @@ target_include_directories(stereotrack_protocol INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 
 # Host transports (Linux): serial tty and SocketCAN.
-st_add_library(link SOURCES serial_port.cpp line_format.cpp socketcan_transport.cpp DEPS st::protocol)
+st_add_library(link SOURCES serial_port.cpp line_format.cpp socketcan_transport.cpp pose_frames.cpp
+  DEPS st::protocol)

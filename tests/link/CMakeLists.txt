@@ -8,7 +8,10 @@ target_compile_definitions(link_protocol_test PRIVATE
 add_executable(protocol_docgen protocol_docgen.cpp)
 target_link_libraries(protocol_docgen PRIVATE st::protocol stereotrack_build_flags)
 
-st_add_test(link_serial_pty_test SOURCES serial_pty_test.cpp line_format_test.cpp
+st_add_test(link_unit_test SOURCES pose_frames_test.cpp line_format_test.cpp
+  DEPS st::link LABELS unit)
+
+st_add_test(link_serial_pty_test SOURCES serial_pty_test.cpp
   DEPS st::link LABELS integration TIMEOUT 60)
 target_compile_definitions(link_serial_pty_test PRIVATE
   STEREOTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
