@@ -138,7 +138,7 @@ StepResponse runStep(Sim& sim, double seconds) {
 TEST(ClosedLoop, StepConvergesWithinStatedTimeAndOvershoot) {
     Sim sim;
     const StepResponse r = runStep(sim, 4.0);
-    std::printf("closed loop 300 mm step: settle(1 mm) %.3f s, overshoot %.3f mm, final error %.3f mm, "
+    std::printf("closed loop 300 mm step: settle(1 mm) %.3f s, overshoot %.4f mm, final error %.4f mm, "
                 "jaw settle %.3f s, frames %zu\n",
                 r.settleS, r.overshootM * 1000, r.finalErrorM * 1000, r.jawSettleS, sim.framesDelivered);
     RecordProperty("settle_ms", int(r.settleS * 1000));
