@@ -165,6 +165,7 @@ int SerialPort::poll(const MessageHandler& handler) {
             return -errno;
         }
         if (n == 0) break;
+        counters_.bytesIn += uint64_t(n);
         for (ssize_t i = 0; i < n; ++i) {
             if (config_.mode == SerialMode::kBinary) {
                 proto::Message m{};

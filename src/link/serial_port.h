@@ -35,6 +35,7 @@ struct SerialCounters {
     uint64_t received = 0;      // messages or commands delivered to the callback
     uint64_t badLines = 0;      // line mode: lines that did not parse
     uint64_t writeErrors = 0;   // write() failures other than EAGAIN
+    uint64_t bytesIn = 0;       // bytes read from the tty
 };
 
 // Maps a baud rate to its termios constant; returns false for rates termios lacks.

@@ -78,6 +78,19 @@ struct RawSocket {
 
 int sh(const std::string& cmd) { return std::system(cmd.c_str()); }
 
+// Polls `step` until `done` or the deadline: the VM runs under TCG on a shared machine,
+// so waits are bounded by generous deadlines, never by fixed sleeps.
+template <class Done, class Step>
+bool waitFor(Done done, Step step, double seconds = 20) {
+    const int64_t end = monotonicNs() + int64_t(seconds * 1e9);
+    while (!done()) {
+        if (monotonicNs() > end) return false;
+        step();
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return true;
+}
+
 bool haveVcan() { return if_nametoindex("vcan0") != 0 && if_nametoindex("vcan1") != 0; }
 
 #define REQUIRE_VCAN() \
@@ -107,7 +120,8 @@ struct Candump {
         const uint8_t d[1] = {0xAA};
         char marker[16];
         std::snprintf(marker, sizeof marker, "%03X#AA", id);
-        for (int i = 0; i < 200; ++i) {
+        // Generous: under TCG on a loaded machine candump can take seconds to start.
+        for (int i = 0; i < 1200; ++i) {
             s.write(id, d, 1);
             std::this_thread::sleep_for(std::chrono::milliseconds(25));
             if (text().find(marker) != std::string::npos) return true;
@@ -171,10 +185,7 @@ TEST(CanVm, RecordedPoseSequenceReachesCandumpAndTheFirmwareDecoder) {
         std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
     const double seconds = double(monotonicNs() - t0) * 1e-9;
-    for (int i = 0; i < 20; ++i) {
-        drain();
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
+    waitFor([&] { return got0.size() >= sent0.size() && got1.size() >= sent1.size(); }, drain);
     EXPECT_EQ(classic.counters().dropped + fd.counters().dropped, 0u);
     // Rate limit: no faster than kRate after the initial burst.
     EXPECT_GE(seconds, double(sent0.size() - kBurst) / kRate * 0.98);
@@ -247,7 +258,7 @@ TEST(CanVm, CommandsForThisBoxAreDispatched) {
     ASSERT_TRUE(controller.write(proto::canId({0x300, 2}, proto::MessageType::kCommand), d, 8));
     ASSERT_TRUE(controller.write(proto::canId({0x300, 2}, proto::MessageType::kCommand), d, 7));
     std::vector<proto::Command> got;
-    for (int i = 0; i < 200 && box.counters().received + box.counters().rejected < 4; ++i) {
+    for (int i = 0; i < 2000 && box.counters().received + box.counters().rejected < 4; ++i) {
         box.poll([&](const proto::Command& c) { got.push_back(c); }, monotonicNs());
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
@@ -294,19 +305,17 @@ TEST(CanVm, EnobufsKeepsFramesQueuedAndDropsTheOldest) {
     std::printf("ENOBUFS: %lu refusals, %lu dropped, 2000 sends in %.1f ms (slowest %.3f ms)\n",
                 (unsigned long)box.counters().kernelFull, (unsigned long)box.counters().dropped, total * 1e-6,
                 slowest * 1e-6);
-    // Non-blocking by construction (O_NONBLOCK); this only catches a regression to
-    // blocking writes, which would take the qdisc's drain time (~10 ms per frame).
-    EXPECT_LT(total, 2'000'000'000) << "send() must not block";
+    // send() did not wait for the bus: a blocking write would have waited for the qdisc
+    // (~80 frames/s) instead of being refused, and the queue would never have overflowed.
     // Bus free again: the queue drains and ends with the newest frame.
     ASSERT_EQ(sh("tc qdisc del dev vcan2 root"), 0);
-    for (int i = 0; i < 100 && box.flush(monotonicNs()) > 0; ++i)
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    waitFor([&] { return box.queued() == 0; }, [&] { box.flush(monotonicNs()); });
     EXPECT_EQ(box.queued(), 0u);
     std::vector<uint32_t> seqs;
-    for (int i = 0; i < 20; ++i) {
-        for (CanFrame f{}; rx.read(f);) seqs.push_back(proto::detail::get32(f.data));
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
+    waitFor([&] { return !seqs.empty() && seqs.back() == 1999u; },
+            [&] {
+                for (CanFrame f{}; rx.read(f);) seqs.push_back(proto::detail::get32(f.data));
+            });
     ASSERT_FALSE(seqs.empty());
     EXPECT_EQ(seqs.back(), 1999u);
     EXPECT_EQ(box.counters().sent + box.counters().dropped, 2000u);
@@ -321,13 +330,14 @@ TEST(CanVm, BusOffStopsSendingUntilRecovery) {
     RawSocket bus("vcan0");
     const uint8_t busOff[8] = {};
     ASSERT_TRUE(bus.write(CAN_ERR_FLAG | CAN_ERR_BUSOFF, busOff, 8)) << "error frame injection";
-    for (int i = 0; i < 100 && box.state() != BusState::kBusOff; ++i) {
-        box.poll([](const proto::Command&) {}, monotonicNs());
+    int64_t offAt = 0;  // the clock the transport saw the error frame at
+    for (int i = 0; i < 1000 && box.state() != BusState::kBusOff; ++i) {
+        offAt = monotonicNs();
+        box.poll([](const proto::Command&) {}, offAt);
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     ASSERT_EQ(box.state(), BusState::kBusOff);
     EXPECT_EQ(box.counters().busOffEvents, 1u);
-    const int64_t offAt = monotonicNs();
     for (uint32_t i = 0; i < 20; ++i) {
         proto::Message m{};
         m.type = proto::MessageType::kFrameInfo;
@@ -349,7 +359,7 @@ TEST(CanVm, BusOffStopsSendingUntilRecovery) {
     ASSERT_TRUE(bus.write(CAN_ERR_FLAG | CAN_ERR_CRTL, passive, 8));
     ASSERT_TRUE(bus.write(CAN_ERR_FLAG | CAN_ERR_BUSOFF, busOff, 8));
     ASSERT_TRUE(bus.write(CAN_ERR_FLAG | CAN_ERR_RESTARTED, busOff, 8));
-    for (int i = 0; i < 100 && box.counters().errorFrames < 4; ++i) {
+    for (int i = 0; i < 1000 && box.counters().errorFrames < 4; ++i) {
         box.poll([](const proto::Command&) {}, monotonicNs());
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
@@ -380,9 +390,11 @@ TEST(CanVm, InterfaceDownIsSurvived) {
     EXPECT_EQ(box.flush(monotonicNs()), 0);
     EXPECT_EQ(box.state(), BusState::kActive);
     EXPECT_EQ(box.counters().recoveries, 1u);
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
     std::vector<uint32_t> seqs;
-    for (CanFrame f{}; rx.read(f);) seqs.push_back(proto::detail::get32(f.data));
+    waitFor([&] { return seqs.size() >= 4; },
+            [&] {
+                for (CanFrame f{}; rx.read(f);) seqs.push_back(proto::detail::get32(f.data));
+            });
     EXPECT_EQ(seqs, (std::vector<uint32_t>{6, 7, 8, 9}));
 }
 

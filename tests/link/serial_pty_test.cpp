@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <random>
@@ -68,6 +69,19 @@ struct Pty {
 #define REQUIRE_PTY(p) \
     if ((p).slave.empty()) GTEST_SKIP() << "no pseudo-terminals here"
 
+// Polls `step` until `done` or a generous deadline (pty data moves through a kernel work
+// queue, which a loaded machine may delay).
+template <class Done, class Step>
+bool waitFor(Done done, Step step, double seconds = 10) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (!done()) {
+        if (std::chrono::steady_clock::now() > end) return false;
+        step();
+        usleep(1000);
+    }
+    return true;
+}
+
 TEST(SerialPty, OpensInRawModeAtTheConfiguredBaud) {
     Pty pty;
     REQUIRE_PTY(pty);
@@ -110,7 +124,7 @@ TEST(SerialPty, RecordedSequenceSurvivesCorruptionAndTruncation) {
     std::mt19937 rng(77);
     std::vector<bool> intact(recording.size(), true);
     std::vector<proto::Message> received;
-    size_t corrupted = 0, truncated = 0, sentIndex = 0;
+    size_t corrupted = 0, truncated = 0, sentIndex = 0, bytesPassedOn = 0;
     std::vector<uint8_t> pending;  // bytes read from the box, split into packets at 0x00
     auto pump = [&] {
         const auto bytes = boxSide.readAll();
@@ -131,8 +145,10 @@ TEST(SerialPty, RecordedSequenceSurvivesCorruptionAndTruncation) {
             } else if (fate == 2) {
                 const uint8_t noise[] = {0x13, 0x00, 0x7E, 0x55, 0x00};  // line noise between packets
                 controllerSide.writeAll(noise, sizeof(noise));
+                bytesPassedOn += sizeof(noise);
             }
             controllerSide.writeAll(pending.data(), pending.size());
+            bytesPassedOn += pending.size();
             pending.clear();
         }
         controller.poll([&](const proto::Message& m) { received.push_back(m); });
@@ -142,10 +158,9 @@ TEST(SerialPty, RecordedSequenceSurvivesCorruptionAndTruncation) {
         while (box.flush() > 0) pump();
         pump();
     }
-    for (int i = 0; i < 20; ++i) {
-        pump();
-        usleep(1000);
-    }
+    // Until the controller has seen the last packet's delimiter (or its remains).
+    ASSERT_TRUE(waitFor([&] { return controller.counters().bytesIn == bytesPassedOn; }, pump))
+        << "the controller side did not receive every byte passed on";
     ASSERT_EQ(sentIndex, recording.size()) << "every packet left the box";
     EXPECT_EQ(box.counters().dropped, 0u);
 
@@ -194,10 +209,7 @@ TEST(SerialPty, CommandsFromTheControllerReachTheBox) {
     const size_t n = proto::encodeSerialPacket(cmd, wire);
     pty.writeAll(wire, n);
     std::vector<proto::Message> got;
-    for (int i = 0; i < 100 && got.empty(); ++i) {
-        box.poll([&](const proto::Message& m) { got.push_back(m); });
-        usleep(1000);
-    }
+    waitFor([&] { return !got.empty(); }, [&] { box.poll([&](const proto::Message& m) { got.push_back(m); }); });
     ASSERT_EQ(got.size(), 1u);
     EXPECT_EQ(got[0].type, proto::MessageType::kCommand);
     EXPECT_TRUE(got[0].command == cmd.command);
@@ -205,11 +217,11 @@ TEST(SerialPty, CommandsFromTheControllerReachTheBox) {
 
 std::string readLines(const Pty& pty, size_t lines) {
     std::string text;
-    for (int i = 0; i < 200 && size_t(std::count(text.begin(), text.end(), '\n')) < lines; ++i) {
-        const auto b = pty.readAll();
-        text.append(b.begin(), b.end());
-        usleep(1000);
-    }
+    waitFor([&] { return size_t(std::count(text.begin(), text.end(), '\n')) >= lines; },
+            [&] {
+                const auto b = pty.readAll();
+                text.append(b.begin(), b.end());
+            });
     return text;
 }
 
@@ -231,10 +243,8 @@ TEST(SerialPty, LineModeIsReadableAndTakesTypedCommands) {
 
     pty.writeText("arm\r\nPROFILE mocap\nbogus 1\ngoto 0.1 0.2\nreinit 7\n");
     std::vector<proto::Command> got;
-    for (int i = 0; i < 100 && got.size() < 3; ++i) {
-        box.poll([&](const proto::Message& msg) { got.push_back(msg.command); });
-        usleep(1000);
-    }
+    waitFor([&] { return got.size() >= 3 && box.counters().badLines >= 2; },
+            [&] { box.poll([&](const proto::Message& msg) { got.push_back(msg.command); }); });
     ASSERT_EQ(got.size(), 3u);
     EXPECT_EQ(got[0].code, proto::CommandCode::kArm);
     EXPECT_EQ(got[1].code, proto::CommandCode::kSelectProfile);
@@ -266,15 +276,14 @@ TEST(SerialPty, FullQueueDropsOldestWithoutBlocking) {
     // Drain: the stream is clean (no packet cut by a drop) and ends with the newest.
     proto::SerialDeframer d;
     std::vector<uint32_t> seqs;
-    for (int i = 0; i < 200; ++i) {
-        box.flush();
-        for (uint8_t b : pty.readAll()) {
-            proto::Message m{};
-            if (d.push(b, m)) seqs.push_back(m.frameInfo.sequence);
-        }
-        if (box.queued() == 0 && i > 5) break;
-        usleep(1000);
-    }
+    waitFor([&] { return !seqs.empty() && seqs.back() == uint32_t(kMessages - 1); },
+            [&] {
+                box.flush();
+                for (uint8_t b : pty.readAll()) {
+                    proto::Message m{};
+                    if (d.push(b, m)) seqs.push_back(m.frameInfo.sequence);
+                }
+            });
     ASSERT_FALSE(seqs.empty());
     EXPECT_EQ(seqs.back(), uint32_t(kMessages - 1));
     EXPECT_EQ(d.counters().crcErrors + d.counters().cobsErrors + d.counters().tooShort, 0u);
