@@ -168,6 +168,8 @@ TEST(StereoTriangulator, AccuracyOnNoisyProjectedCentroids) {
     std::mt19937 rng(21);
     std::normal_distribution<double> noise(0, sigma);
     const double fB = st.rectifier().geometry().fx * st.rectifier().geometry().baseline;
+    std::printf("centroid sigma %.2f px per axis, f*B = %.2f px*m\n  Z (m)   RMSE (mm)   bound (mm)   RMSE/Z   worst/Z\n",
+                sigma, fB);
     for (double z = 0.5; z <= 4.0; z += 0.5) {
         double sq = 0, worst = 0;
         const int n = 400;
@@ -185,6 +187,8 @@ TEST(StereoTriangulator, AccuracyOnNoisyProjectedCentroids) {
         }
         const double rmse = std::sqrt(sq / n);
         const double bound = z * z * std::sqrt(2.0) * sigma / fB;  // depth term dominates
+        std::printf("  %4.1f   %8.2f    %8.2f    %6.3f%%   %6.3f%%\n", z, rmse * 1e3, bound * 1e3, 100 * rmse / z,
+                    100 * worst);
         EXPECT_LT(rmse, 0.01 * z) << "z " << z;
         EXPECT_LT(worst, 5 * bound / z) << "z " << z;
         EXPECT_LT(rmse, 1.25 * bound) << "z " << z;
