@@ -18,3 +18,7 @@ target_include_directories(stereotrack_app PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/ge
 add_executable(stereotrackd stereotrackd.cpp)
 target_link_libraries(stereotrackd PRIVATE st::app stereotrack_build_flags)
 install(TARGETS stereotrackd RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR} COMPONENT runtime)
+
+add_executable(stereotrack stereotrack.cpp)
+target_link_libraries(stereotrack PRIVATE st::app stereotrack_build_flags)
+install(TARGETS stereotrack RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)

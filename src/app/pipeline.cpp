@@ -118,6 +118,11 @@ void Pipeline::captureLoop(int side) {
             nanosleep(&ts, nullptr);
             continue;
         }
+        if (options_.lossless && cam.toProcessing.size() >= cam.toProcessing.capacity()) {
+            struct timespec ts{0, 20'000};
+            nanosleep(&ts, nullptr);
+            continue;
+        }
         const int r = cam.source->next(frame, options_.nextTimeoutMs);
         if (r == 0) {
             if (frame.handoverNs == 0) frame.handoverNs = monotonicNs();
@@ -163,15 +168,12 @@ void Pipeline::processingLoop() {
             processor_.reset(p);
         }
         bool progress = false;
+        // A side's next frame is taken only once its pending one is paired or given
+        // up, so nothing is skipped in lossless replay; live, the queue meanwhile
+        // keeps the newest frames.
         for (int side = 0; side < 2; ++side) {
-            Frame f;
-            if (!cameras_[side]->toProcessing.pop(f)) continue;
+            if (has[side] || !cameras_[side]->toProcessing.pop(pending[side])) continue;
             progress = true;
-            if (has[side]) {
-                giveBack(side, pending[side]);
-                unpaired_.fetch_add(1, std::memory_order_relaxed);
-            }
-            pending[side] = f;
             has[side] = true;
         }
         if (has[0] && has[1]) {
@@ -188,6 +190,11 @@ void Pipeline::processingLoop() {
                 batch.processedNs = monotonicNs();
                 processTime_.record(batch.processedNs - t0);
                 pairs_.fetch_add(1, std::memory_order_relaxed);
+                while (options_.lossless && toOutput_.size() >= toOutput_.capacity() &&
+                       !stopRequested_.load(std::memory_order_relaxed)) {
+                    struct timespec ts{0, 20'000};
+                    nanosleep(&ts, nullptr);
+                }
                 (void)toOutput_.push(batch);  // a dropped batch is counted by the queue
                 wake(outputWake_);
                 for (int side = 0; side < 2; ++side) {
@@ -199,19 +206,32 @@ void Pipeline::processingLoop() {
                 giveBack(older, pending[older]);
                 has[older] = false;
                 unpaired_.fetch_add(1, std::memory_order_relaxed);
+                progress = true;
             }
         }
-        const bool ended = !cameras_[0]->running.load(std::memory_order_acquire) ||
+        const bool ended = !cameras_[0]->running.load(std::memory_order_acquire) &&
                            !cameras_[1]->running.load(std::memory_order_acquire);
-        if (!progress && ended && cameras_[0]->toProcessing.size() == 0 &&
-            cameras_[1]->toProcessing.size() == 0) {
-            for (int side = 0; side < 2; ++side)
+        if (!progress && ended) {
+            // Both inputs are over: a side whose partner has nothing left can never pair
+            // again, so its pending and queued frames go back unpaired.
+            for (int side = 0; side < 2; ++side) {
+                const int other = 1 - side;
+                if (has[other] || cameras_[other]->toProcessing.size() > 0) continue;
+                Frame f;
                 if (has[side]) {
                     giveBack(side, pending[side]);
                     has[side] = false;
                     unpaired_.fetch_add(1, std::memory_order_relaxed);
                 }
-            if (!processingDone_.exchange(true, std::memory_order_acq_rel)) wake(outputWake_);
+                while (cameras_[side]->toProcessing.pop(f)) {
+                    giveBack(side, f);
+                    unpaired_.fetch_add(1, std::memory_order_relaxed);
+                }
+            }
+            if (!has[0] && !has[1] && cameras_[0]->toProcessing.size() == 0 &&
+                cameras_[1]->toProcessing.size() == 0 &&
+                !processingDone_.exchange(true, std::memory_order_acq_rel))
+                wake(outputWake_);
         }
         if (!progress) sleepUntilWoken(processingWake_, seen);
         seen = processingWake_.load(std::memory_order_acquire);

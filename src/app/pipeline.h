@@ -43,6 +43,9 @@ struct PipelineOptions {
     int outputCpu = -1;
     int64_t pairToleranceNs = 5'000'000;
     int nextTimeoutMs = 100;
+    // Replay at full speed: a full queue makes its producer wait instead of dropping,
+    // so every frame is processed. Live cameras never wait (false).
+    bool lossless = false;
 };
 
 struct CameraStats {

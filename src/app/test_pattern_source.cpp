@@ -68,7 +68,9 @@ int TestPatternSource::next(Frame& frame, int timeoutMs) {
     render(images_[size_t(index)], produced_);
     busy_[size_t(index)] = true;
     frame.image = images_[size_t(index)].view();
-    frame.timestampNs = options_.fps > 0 ? due : monotonicNs();
+    // Unpaced (fps 0, replay at full speed): a virtual 30 Hz clock, identical for both
+    // cameras, so pairs still match by timestamp.
+    frame.timestampNs = options_.fps > 0 ? due : produced_ * (1'000'000'000LL / 30);
     frame.sequence = options_.fps > 0 ? uint64_t(due / (1'000'000'000LL / options_.fps)) : uint64_t(produced_);
     frame.handoverNs = monotonicNs();
     frame.bufferId = index;

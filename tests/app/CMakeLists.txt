@@ -12,3 +12,9 @@ target_compile_definitions(app_daemon_test PRIVATE
   STEREOTRACKD_PATH="$<TARGET_FILE:stereotrackd>"
   STEREOTRACK_APP_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(app_daemon_test stereotrackd)
+
+st_add_test(app_cli_test SOURCES cli_test.cpp DEPS st::core LABELS integration TIMEOUT 120)
+target_compile_definitions(app_cli_test PRIVATE
+  STEREOTRACK_CLI_PATH="$<TARGET_FILE:stereotrack>"
+  STEREOTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(app_cli_test stereotrack)

@@ -1,0 +1,298 @@
+// stereotrack: the command-line tool. Runs the same pipeline as stereotrackd on
+// recorded, rendered or generated input and prints the poses (JSON Lines or CSV).
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <string>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+#include "app/config.h"
+#include "app/log.h"
+#include "app/stages.h"
+#include "app/test_pattern_source.h"
+#include "app/text_sinks.h"
+#include "app/version.h"
+#include "core/clock.h"
+
+namespace {
+
+constexpr int kExitUsage = 2;
+constexpr int kExitUnavailable = 69;  // EX_UNAVAILABLE
+constexpr int kExitConfig = 78;       // EX_CONFIG
+
+const char kUsage[] =
+    "usage: stereotrack COMMAND [OPTIONS]   (stereotrack COMMAND --help for its options)\n"
+    "\n"
+    "commands:\n"
+    "  demo           the full pipeline on the built-in default sequence; prints poses\n"
+    "  replay         a configured input (replay folders/videos, test pattern) through the\n"
+    "                 pipeline as fast as possible, with a progress bar\n"
+    "  check-config   validate a stereotrackd configuration file\n"
+    "  bench          pipeline throughput and latency on generated frames\n"
+    "  teach          colour models from an RGB sample or a click position\n"
+    "  calibrate      stereo calibration from chessboard image pairs\n"
+    "  record         record both cameras to a replayable folder\n"
+    "  --version      print the version\n";
+
+struct Args {
+    std::map<std::string, std::string> options;  // --key value / --key=value
+    std::vector<std::string> positional;
+    bool help = false;
+};
+
+// Parses --key value pairs; `flags` are options without a value.
+bool parseArgs(int argc, char** argv, int first, const std::vector<std::string>& flags, Args& out) {
+    for (int i = first; i < argc; ++i) {
+        std::string a = argv[i];
+        if (a == "--help" || a == "-h") {
+            out.help = true;
+        } else if (a.rfind("--", 0) == 0) {
+            const size_t eq = a.find('=');
+            std::string key = a.substr(2, eq == std::string::npos ? std::string::npos : eq - 2);
+            if (eq != std::string::npos) {
+                out.options[key] = a.substr(eq + 1);
+            } else if (std::find(flags.begin(), flags.end(), key) != flags.end()) {
+                out.options[key] = "1";
+            } else if (i + 1 < argc) {
+                out.options[key] = argv[++i];
+            } else {
+                fprintf(stderr, "stereotrack: option --%s needs a value\n", key.c_str());
+                return false;
+            }
+        } else {
+            out.positional.push_back(a);
+        }
+    }
+    return true;
+}
+
+long long intOption(const Args& a, const std::string& key, long long fallback) {
+    const auto it = a.options.find(key);
+    if (it == a.options.end()) return fallback;
+    char* end = nullptr;
+    const long long v = strtoll(it->second.c_str(), &end, 10);
+    if (!end || *end || it->second.empty()) {
+        fprintf(stderr, "stereotrack: --%s: expected an integer, got '%s'\n", key.c_str(), it->second.c_str());
+        exit(kExitUsage);
+    }
+    return v;
+}
+std::string option(const Args& a, const std::string& key, const std::string& fallback) {
+    const auto it = a.options.find(key);
+    return it == a.options.end() ? fallback : it->second;
+}
+
+// The built-in default sequence: the test-pattern rig (five coloured discs circling at
+// 1-1.5 m) with its calibration, unpaced so it runs as fast as the pipeline can.
+st::Config demoConfig(long long frames, int targets, int fps = 0) {
+    st::Config c;
+    c.file = "(built-in demo)";
+    for (int side = 0; side < 2; ++side) {
+        st::CameraConfig& cam = c.cameras[size_t(side)];
+        cam.name = side == 0 ? "left" : "right";
+        cam.kind = st::CameraKind::kTestPattern;
+        cam.fps = fps;
+        cam.frames = frames;
+    }
+    static const char* const kNames[] = {"red", "green", "blue", "yellow", "magenta", "cyan", "orange", "brown"};
+    for (int i = 0; i < targets; ++i) {
+        st::TargetConfig t;
+        t.name = kNames[i % 8];
+        const auto rgb = st::TestPatternSource::discColour(i);
+        t.colour.rgb = {rgb[0], rgb[1], rgb[2]};
+        c.targets.push_back(t);
+    }
+    return c;
+}
+
+// Runs the pipeline to the end of its finite input. Returns the exit code.
+int runToEnd(const st::Config& config, std::vector<std::unique_ptr<st::PoseSink>> sinks,
+             long long expectedPairs, bool progress, bool summary, bool lossless = true) {
+    std::string error;
+    std::array<std::unique_ptr<st::FrameSource>, 2> sources;
+    for (int side = 0; side < 2; ++side) {
+        sources[size_t(side)] = st::makeSource(config, side, error);
+        if (!sources[size_t(side)]) {
+            fprintf(stderr, "stereotrack: %s\n", error.c_str());
+            return 1;
+        }
+    }
+    auto processor = st::makeProcessor(config, error);
+    if (!processor) {
+        fprintf(stderr, "stereotrack: %s\n", error.c_str());
+        return 1;
+    }
+    st::PipelineOptions options = st::pipelineOptions(config);
+    options.lossless = lossless;
+    st::Pipeline pipeline(options, std::move(sources), std::move(processor), std::move(sinks));
+    if (const int r = pipeline.start(); r < 0) {
+        fprintf(stderr, "stereotrack: cannot start the cameras: %s\n", strerror(-r));
+        return 1;
+    }
+    const int64_t t0 = st::monotonicNs();
+    const bool tty = isatty(STDERR_FILENO);
+    while (!pipeline.finished()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        if (progress && tty && expectedPairs > 0) {
+            const auto s = pipeline.stats();
+            const int done = int(40 * std::min<long long>(expectedPairs, (long long)s.batchesOut) / expectedPairs);
+            fprintf(stderr, "\r[%.*s%*s] %llu/%lld pairs", done, "========================================",
+                    40 - done, "", (unsigned long long)s.batchesOut, expectedPairs);
+        }
+    }
+    pipeline.stop();
+    const double seconds = double(st::monotonicNs() - t0) / 1e9;
+    const auto s = pipeline.stats();
+    if (progress && tty) fputc('\n', stderr);
+    if (summary)
+        fprintf(stderr, "%llu pairs in %.2f s (%.1f pairs/s); latency p50 %.3f ms p99 %.3f ms; unpaired %llu\n",
+                (unsigned long long)s.batchesOut, seconds, double(s.batchesOut) / seconds,
+                double(s.latencyP50Ns) / 1e6, double(s.latencyP99Ns) / 1e6, (unsigned long long)s.unpaired);
+    return 0;
+}
+
+std::unique_ptr<st::PoseSink> outputSink(const Args& a) {
+    const std::string format = option(a, "format", "jsonl");
+    if (format != "jsonl" && format != "csv") {
+        fprintf(stderr, "stereotrack: --format: expected jsonl or csv, got '%s'\n", format.c_str());
+        exit(kExitUsage);
+    }
+    std::string error;
+    auto sink = st::openTextSink(format == "csv" ? st::TextFormat::kCsv : st::TextFormat::kJsonl,
+                                 option(a, "output", "-"), error);
+    if (!sink) {
+        fprintf(stderr, "stereotrack: --output: %s\n", error.c_str());
+        exit(1);
+    }
+    return sink;
+}
+
+int cmdDemo(const Args& a) {
+    if (a.help) {
+        puts("usage: stereotrack demo [--frames N] [--targets N] [--format jsonl|csv] [--output FILE]\n"
+             "Runs the whole pipeline on the built-in default sequence (a generated stereo rig\n"
+             "with coloured targets) and prints one JSON object (or CSV rows) per frame pair:\n"
+             "each target's name, 3-D position in metres in the left camera frame, centroids in\n"
+             "both images, state and confidence. Defaults: 90 frames, 5 targets, jsonl to stdout.");
+        return 0;
+    }
+    const long long frames = intOption(a, "frames", 90);
+    const long long targets = intOption(a, "targets", 5);
+    if (frames < 1 || targets < 1 || targets > st::kMaxTargets) {
+        fprintf(stderr, "stereotrack demo: --frames must be >= 1 and --targets 1..%d\n", st::kMaxTargets);
+        return kExitUsage;
+    }
+    std::vector<std::unique_ptr<st::PoseSink>> sinks;
+    sinks.push_back(outputSink(a));
+    return runToEnd(demoConfig(frames, int(targets)), std::move(sinks), frames, true, true);
+}
+
+int cmdReplay(const Args& a) {
+    if (a.help || a.positional.empty()) {
+        puts("usage: stereotrack replay CONFIG [--format jsonl|csv] [--output FILE]\n"
+             "Runs the cameras, calibration and targets of CONFIG (a stereotrackd.toml whose\n"
+             "cameras are replay folders/videos or the test pattern with a frame count) through\n"
+             "the pipeline as fast as possible, every frame, and prints the poses.");
+        return a.help ? 0 : kExitUsage;
+    }
+    st::Config config;
+    try {
+        config = st::loadConfig(a.positional[0]);
+    } catch (const st::ConfigError& e) {
+        fprintf(stderr, "stereotrack: %s\n", e.what());
+        return kExitConfig;
+    }
+    for (auto& cam : config.cameras) {
+        if (cam.kind != st::CameraKind::kReplay && !(cam.kind == st::CameraKind::kTestPattern && cam.frames > 0)) {
+            fprintf(stderr, "stereotrack replay: %s: camera %s is live (%s); replay needs finite inputs\n",
+                    config.file.c_str(), cam.name.c_str(), st::toString(cam.kind));
+            return kExitUsage;
+        }
+        if (cam.kind == st::CameraKind::kTestPattern) cam.fps = 0;
+    }
+    std::vector<std::unique_ptr<st::PoseSink>> sinks;
+    sinks.push_back(outputSink(a));
+    return runToEnd(config, std::move(sinks), config.cameras[0].frames, true, true);
+}
+
+int cmdCheckConfig(const Args& a) {
+    if (a.help || a.positional.empty()) {
+        puts("usage: stereotrack check-config FILE...\n"
+             "Validates stereotrackd configuration files; prints FILE:LINE:COLUMN: KEY: what\n"
+             "was expected for the first problem of each. Exit 0 if all are valid, 78 if not.");
+        return a.help ? 0 : kExitUsage;
+    }
+    int rc = 0;
+    for (const auto& file : a.positional) {
+        try {
+            const st::Config c = st::loadConfig(file);
+            printf("%s: valid (%s profile, %zu targets)\n", file.c_str(), st::toString(c.profile), c.targets.size());
+        } catch (const st::ConfigError& e) {
+            fprintf(stderr, "%s\n", e.what());
+            rc = kExitConfig;
+        }
+    }
+    return rc;
+}
+
+int cmdBench(const Args& a) {
+    if (a.help) {
+        puts("usage: stereotrack bench [--frames N] [--targets N] [--fps F]\n"
+             "Runs the pipeline on two generated VGA cameras paced at F frames/s (default 60)\n"
+             "and prints the capture-to-output latency percentiles; --fps 0 runs unpaced,\n"
+             "every frame processed, to measure throughput (latency then includes queueing).");
+        return 0;
+    }
+    const long long fps = intOption(a, "fps", 60);
+    const long long frames = intOption(a, "frames", 600);
+    const long long targets = intOption(a, "targets", 5);
+    if (frames < 1 || targets < 1 || targets > st::kMaxTargets) {
+        fprintf(stderr, "stereotrack bench: --frames must be >= 1 and --targets 1..%d\n", st::kMaxTargets);
+        return kExitUsage;
+    }
+    std::string error;
+    std::vector<std::unique_ptr<st::PoseSink>> sinks;
+    sinks.push_back(st::openTextSink(st::TextFormat::kJsonl, "/dev/null", error));
+    return runToEnd(demoConfig(frames, int(targets), int(fps)), std::move(sinks), frames, false, true, fps == 0);
+}
+
+int cmdNotYet(const char* name, const Args& a, const char* what) {
+    if (a.help) {
+        printf("usage: stereotrack %s ...\n%s\n", name, what);
+        return 0;
+    }
+    fprintf(stderr, "stereotrack %s: not available in this build yet (%s)\n", name, what);
+    return kExitUnavailable;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+        fputs(kUsage, argc < 2 ? stderr : stdout);
+        return argc < 2 ? kExitUsage : 0;
+    }
+    const std::string command = argv[1];
+    Args args;
+    if (!parseArgs(argc, argv, 2, {"help", "version"}, args)) return kExitUsage;
+    if (command == "--version" || args.options.count("version")) {
+        printf("stereotrack %s\n", st::kVersion);
+        return 0;
+    }
+    st::setLogLevel(st::LogLevel::kWarning);
+    if (command == "demo") return cmdDemo(args);
+    if (command == "replay") return cmdReplay(args);
+    if (command == "check-config") return cmdCheckConfig(args);
+    if (command == "bench") return cmdBench(args);
+    if (command == "teach")
+        return cmdNotYet("teach", args, "colour models need the vision stage's colour classes");
+    if (command == "calibrate")
+        return cmdNotYet("calibrate", args, "needs the stereo stage's calibration");
+    if (command == "record") return cmdNotYet("record", args, "needs the replay recorder");
+    fprintf(stderr, "stereotrack: unknown command '%s'\n%s", command.c_str(), kUsage);
+    return kExitUsage;
+}
