@@ -14,6 +14,12 @@ st_add_library(app
   DEPS st::core Threads::Threads
   PRIVATE_DEPS PkgConfig::TOMLPLUSPLUS PkgConfig::LIBSYSTEMD)
 target_include_directories(stereotrack_app PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# Stages are wired in as they exist in the tree.
+if(TARGET st::vision)
+  target_sources(stereotrack_app PRIVATE vision_processor.cpp)
+  target_link_libraries(stereotrack_app PRIVATE st::vision)
+  target_compile_definitions(stereotrack_app PRIVATE STEREOTRACK_HAVE_VISION)
+endif()
 
 add_executable(stereotrackd stereotrackd.cpp)
 target_link_libraries(stereotrackd PRIVATE st::app stereotrack_build_flags)

@@ -4,6 +4,9 @@
 
 #include "app/test_pattern_source.h"
 #include "app/text_sinks.h"
+#ifdef STEREOTRACK_HAVE_VISION
+#include "app/vision_processor.h"
+#endif
 
 namespace st {
 
@@ -60,8 +63,13 @@ private:
 
 }  // namespace
 
-std::unique_ptr<PairProcessor> makeProcessor(const Config& config, std::string&) {
+std::unique_ptr<PairProcessor> makeProcessor(const Config& config, std::string& error) {
+#ifdef STEREOTRACK_HAVE_VISION
+    return makeVisionProcessor(config, error);
+#else
+    (void)error;
     return std::make_unique<NoDetectionProcessor>(config);
+#endif
 }
 
 std::vector<std::unique_ptr<PoseSink>> makeSinks(const Config& config, std::string& error) {

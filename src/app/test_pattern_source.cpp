@@ -112,7 +112,8 @@ void TestPatternSource::render(Image& image, int64_t n) const {
         for (int y = y0; y <= y1; ++y) {
             uint8_t* row = image.mutableRow(y);
             for (int x = x0; x <= x1; ++x) {
-                const double dx = x + 0.5 - u, dy = y + 0.5 - v;
+                // pixel centres at integer coordinates, as OpenCV and CameraIntrinsics
+                const double dx = x - u, dy = y - v;
                 if (dx * dx + dy * dy > radius * radius) continue;
                 switch (f) {
                     case PixelFormat::kYuyv:

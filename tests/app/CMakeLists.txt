@@ -18,3 +18,7 @@ target_compile_definitions(app_cli_test PRIVATE
   STEREOTRACK_CLI_PATH="$<TARGET_FILE:stereotrack>"
   STEREOTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(app_cli_test stereotrack)
+
+if(TARGET st::vision)
+  st_add_test(app_vision_processor_test SOURCES vision_processor_test.cpp DEPS st::app LABELS unit)
+endif()

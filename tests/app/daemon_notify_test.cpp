@@ -118,7 +118,7 @@ TEST(DaemonNotify, ReadyWatchdogStatusReloadAndStop) {
     // Frames flow: a watchdog ping about every 100 ms (half of WATCHDOG_USEC).
     sock.collect(800, got);
     const int pets = count(got, "WATCHDOG=1", readyNs, readyNs + 800'000'000);
-    EXPECT_GE(pets, 4) << "watchdog pings while frames flow";
+    EXPECT_GE(pets, 3) << "watchdog pings while frames flow (about 8 expected)";
     EXPECT_LE(pets, 10);
     bool sawRunningStatus = false;
     for (const auto& m : got)

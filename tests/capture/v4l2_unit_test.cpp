@@ -61,7 +61,9 @@ TEST(V4l2Source, AbsentCameraFailsToStartWithItsNameInTheError) {
 TEST(V4l2Source, ANonVideoDeviceIsRefused) {
     V4l2Source src(device("/dev/null"));
     const int r = src.start();
-    EXPECT_TRUE(r == -EINVAL || r == -ENOTTY) << r;
+    // Under qemu-user (the cross builds' unit tests) an ioctl the emulator does not
+    // translate for that file comes back as -ENOSYS; still a refusal.
+    EXPECT_TRUE(r == -EINVAL || r == -ENOTTY || r == -ENOSYS) << r;
     EXPECT_FALSE(src.connected());
 }
 

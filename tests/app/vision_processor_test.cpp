@@ -1,0 +1,90 @@
+// The processing stage on the test-pattern rig: every disc is found in both images
+// where the rig projects it.
+#include "app/vision_processor.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "app/test_pattern_source.h"
+
+namespace st {
+namespace {
+
+TEST(VisionProcessor, FindsEveryTargetWhereTheRigProjectsIt) {
+    Config config;
+    config.file = "test";
+    for (int i = 0; i < 5; ++i) {
+        TargetConfig t;
+        t.name = "disc" + std::to_string(i);
+        const auto rgb = TestPatternSource::discColour(i);
+        t.colour.rgb = {rgb[0], rgb[1], rgb[2]};
+        config.targets.push_back(t);
+    }
+    std::string error;
+    auto processor = makeVisionProcessor(config, error);
+    ASSERT_TRUE(processor) << error;
+
+    TestPatternSource::Options o;
+    o.fps = 0;
+    TestPatternSource left(o);
+    o.right = true;
+    TestPatternSource right(o);
+    ASSERT_EQ(left.start(), 0);
+    ASSERT_EQ(right.start(), 0);
+    PoseBatch batch;
+    const double f = 640 * TestPatternSource::kFocalFactor;
+    for (int n = 0; n < 8; ++n) {
+        Frame l, r;
+        ASSERT_EQ(left.next(l, 100), 0);
+        ASSERT_EQ(right.next(r, 100), 0);
+        processor->process(l, r, batch);
+        ASSERT_EQ(batch.count, 5);
+        for (int i = 0; i < 5; ++i) {
+            const TargetPose& p = batch.targets[size_t(i)];
+            EXPECT_STREQ(p.name.data(), ("disc" + std::to_string(i)).c_str());
+            EXPECT_EQ(p.state, PoseState::kTracked) << "frame " << n << " disc " << i;
+            EXPECT_FLOAT_EQ(p.confidence, 1.0f);
+            const auto pos = TestPatternSource::discPosition(i, n);
+            const double ul = f * pos[0] / pos[2] + 320, ur = f * (pos[0] - TestPatternSource::kBaselineM) / pos[2] + 320;
+            const double v = f * pos[1] / pos[2] + 240;
+            // YUYV shares chroma between pixel pairs: edges are off by up to a pixel
+            EXPECT_NEAR(p.left[0], ul, 1.0) << "frame " << n << " disc " << i;
+            EXPECT_NEAR(p.right[0], ur, 1.0) << "frame " << n << " disc " << i;
+            EXPECT_NEAR(p.left[1], v, 0.6);
+            EXPECT_NEAR(p.right[1], v, 0.6);
+        }
+        left.release(l);
+        right.release(r);
+    }
+}
+
+TEST(VisionProcessor, ATargetNotInTheSceneIsLost) {
+    Config config;
+    config.file = "test";
+    TargetConfig t;
+    t.name = "white";
+    t.colour.rgb = {255, 255, 255};
+    t.colour.tolerance = 10;
+    config.targets.push_back(t);
+    std::string error;
+    auto processor = makeVisionProcessor(config, error);
+    ASSERT_TRUE(processor) << error;
+    TestPatternSource::Options o;
+    o.fps = 0;
+    TestPatternSource left(o), right(o);
+    ASSERT_EQ(left.start(), 0);
+    ASSERT_EQ(right.start(), 0);
+    Frame l, r;
+    ASSERT_EQ(left.next(l, 100), 0);
+    ASSERT_EQ(right.next(r, 100), 0);
+    PoseBatch batch;
+    processor->process(l, r, batch);
+    ASSERT_EQ(batch.count, 1);
+    EXPECT_EQ(batch.targets[0].state, PoseState::kLost);
+    EXPECT_FALSE(batch.targets[0].seenLeft);
+    EXPECT_FALSE(batch.targets[0].hasPosition);
+}
+
+}  // namespace
+}  // namespace st
