@@ -1,12 +1,19 @@
 #include "app/vision_processor.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <optional>
 #include <stdexcept>
 #include <vector>
 
+#include "app/test_pattern_source.h"
 #include "vision/segmenter.h"
 #include "vision/teach.h"
+#ifdef STEREOTRACK_HAVE_STEREO
+#include "stereo/calibration_file.h"
+#include "stereo/stereo_triangulator.h"
+#endif
 
 namespace st {
 namespace {
@@ -32,6 +39,23 @@ ColourModel modelOf(const ColourTeach& c) {
     }
 }
 
+#ifdef STEREOTRACK_HAVE_STEREO
+// The ideal rig the test pattern renders (no file: the built-in demo sequence).
+StereoCalibration testPatternRig(int width, int height) {
+    StereoCalibration c;
+    for (CameraIntrinsics* k : {&c.rig.left, &c.rig.right}) {
+        k->fx = k->fy = width * TestPatternSource::kFocalFactor;
+        k->cx = width / 2.0;
+        k->cy = height / 2.0;
+        k->width = width;
+        k->height = height;
+    }
+    c.rig.leftToRight.T = {-TestPatternSource::kBaselineM, 0, 0};
+    c.source = "(built-in test-pattern rig)";
+    return c;
+}
+#endif
+
 class VisionProcessor : public PairProcessor {
 public:
     explicit VisionProcessor(const Config& config) : config_(config) {
@@ -43,6 +67,17 @@ public:
             strncpy(p.name.data(), config.targets[i].name.c_str(), p.name.size() - 1);
             poses_.push_back(p);
         }
+#ifdef STEREOTRACK_HAVE_STEREO
+        CalibrationLoadOptions load;
+        load.imageWidth = config.cameras[0].width;
+        load.imageHeight = config.cameras[0].height;
+        triangulator_ = std::make_unique<StereoTriangulator>(
+            config.calibrationFile.empty() ? testPatternRig(load.imageWidth, load.imageHeight)
+                                           : loadStereoCalibration(config.calibrationFile, load));
+        left_.reserve(config.targets.size());
+        right_.reserve(config.targets.size());
+        stereo_.resize(config.targets.size() * 2);
+#endif
         bool needsClick = false;
         for (const auto& t : config.targets) needsClick |= t.colour.kind == ColourTeach::Kind::kClick;
         if (!needsClick) build(nullptr);
@@ -76,9 +111,40 @@ public:
             p.confidence = float(seen) / 2.0f;
             p.hasPosition = false;
         }
+        triangulate(out);
     }
 
 private:
+    // The stereo stage: rectify both centroids of each target, gate on the epipolar
+    // line and depth range, triangulate (metres, left camera frame).
+    void triangulate(PoseBatch& out) {
+#ifdef STEREOTRACK_HAVE_STEREO
+        left_.clear();
+        right_.clear();
+        for (int i = 0; i < out.count; ++i) {
+            const TargetPose& p = out.targets[size_t(i)];
+            if (p.seenLeft) left_.push_back({uint32_t(i), {p.left[0], p.left[1]}, 0.1});
+            if (p.seenRight) right_.push_back({uint32_t(i), {p.right[0], p.right[1]}, 0.1});
+        }
+        const size_t n = triangulator_->process(left_, right_, stereo_);
+        for (size_t k = 0; k < n; ++k) {
+            const StereoTarget& s = stereo_[k];
+            if (s.status != MatchStatus::kOk || s.id >= uint32_t(out.count)) continue;
+            TargetPose& p = out.targets[s.id];
+            p.hasPosition = true;
+            p.position = {float(s.position[0]), float(s.position[1]), float(s.position[2])};
+            p.uncertainty = float(std::sqrt(std::max(0.0, s.covariance[8])));
+        }
+        for (int i = 0; i < out.count; ++i) {
+            TargetPose& p = out.targets[size_t(i)];
+            // seen in both images but refused by the epipolar/depth gate: not a fix
+            if (p.state == PoseState::kTracked && !p.hasPosition) p.confidence = 0.5f;
+        }
+#else
+        (void)out;
+#endif
+    }
+
     struct Group {
         int firstTarget = 0;
         std::array<std::unique_ptr<Segmenter>, 2> segmenter;
@@ -112,6 +178,11 @@ private:
     std::vector<TargetPose> poses_;
     std::vector<Group> groups_;
     BlobList blobs_{256};
+#ifdef STEREOTRACK_HAVE_STEREO
+    std::unique_ptr<StereoTriangulator> triangulator_;
+    std::vector<TargetObservation> left_, right_;
+    std::vector<StereoTarget> stereo_;
+#endif
 };
 
 }  // namespace

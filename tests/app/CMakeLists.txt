@@ -21,4 +21,7 @@ add_dependencies(app_cli_test stereotrack)
 
 if(TARGET st::vision)
   st_add_test(app_vision_processor_test SOURCES vision_processor_test.cpp DEPS st::app LABELS unit)
+  if(TARGET st::stereo)
+    target_compile_definitions(app_vision_processor_test PRIVATE STEREOTRACK_HAVE_STEREO)
+  endif()
 endif()

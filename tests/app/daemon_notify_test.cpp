@@ -90,8 +90,8 @@ std::string config(const std::string& extraTarget, int frames, const std::string
     std::string c = "[daemon]\nstatus_interval_ms = 100\n";
     for (const char* side : {"left", "right"})
         c += std::string("[[camera]]\nname = \"") + side +
-             "\"\nsource = \"test-pattern\"\nfps = 50\nframes = " + std::to_string(frames) + "\n";
-    c += "[calibration]\nfile = \"" STEREOTRACK_APP_TEST_DIR "/selftest/rig.yml\"\n";
+             "\"\nsource = \"test-pattern\"\nwidth = 160\nheight = 120\nfps = 50\nframes = " + std::to_string(frames) + "\n";
+    c += "[calibration]\nfile = \"" STEREOTRACK_APP_TEST_DIR "/selftest/rig-160x120.yml\"\n";
     c += "[[target]]\nname = \"red\"\nrgb = [220, 30, 30]\n" + extraTarget;
     c += "[output.jsonl]\npath = \"" + output + "\"\n";
     return c;
@@ -162,9 +162,9 @@ TEST(DaemonNotify, ReadyWatchdogStatusReloadAndStop) {
     // watchdog goes quiet.
     const int64_t endOfFrames = t0 + int64_t(kFrames) * 20'000'000;
     const int64_t waitMs = std::max<int64_t>(0, (endOfFrames - monotonicNs()) / 1'000'000) + 5000;
-    ASSERT_TRUE(sock.waitFor("STATUS=no frames", int(waitMs), got)) << daemon.stderrText();
+    ASSERT_TRUE(sock.waitFor("end of stream", int(waitMs), got)) << daemon.stderrText();
     const int64_t stalledNs = sock.matchedNs();
-    EXPECT_NE(sock.matched().find("end of stream"), std::string::npos) << sock.matched();
+    EXPECT_EQ(sock.matched().rfind("STATUS=no frames", 0), 0u) << sock.matched();
     sock.collect(800, got);
     EXPECT_EQ(count(got, "WATCHDOG=1", stalledNs + 50'000'000), 0) << "watchdog fed without frames";
     EXPECT_GE(count(got, "STATUS=no frames", stalledNs + 1), 2) << "status keeps being reported";

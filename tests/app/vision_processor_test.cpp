@@ -53,6 +53,15 @@ TEST(VisionProcessor, FindsEveryTargetWhereTheRigProjectsIt) {
             EXPECT_NEAR(p.right[0], ur, 1.0) << "frame " << n << " disc " << i;
             EXPECT_NEAR(p.left[1], v, 0.6);
             EXPECT_NEAR(p.right[1], v, 0.6);
+#ifdef STEREOTRACK_HAVE_STEREO
+            // the stereo stage's triangulation on the built-in rig: within 1 px of
+            // disparity error at 1-1.5 m (dz = z^2 / (f b) per px, about 3 cm)
+            ASSERT_TRUE(p.hasPosition) << "frame " << n << " disc " << i;
+            const double dz = pos[2] * pos[2] / (f * TestPatternSource::kBaselineM);
+            EXPECT_NEAR(p.position[2], pos[2], dz) << "frame " << n << " disc " << i;
+            EXPECT_NEAR(p.position[0], pos[0], 0.01 + dz * std::abs(pos[0]) / pos[2]);
+            EXPECT_NEAR(p.position[1], pos[1], 0.01 + dz * std::abs(pos[1]) / pos[2]);
+#endif
         }
         left.release(l);
         right.release(r);
