@@ -15,7 +15,8 @@ target_compile_definitions(link_serial_pty_test PRIVATE
 
 # SocketCAN on a real kernel: vcan0 (classic, MTU 16; vcan defaults to FD), vcan1 (CAN FD, MTU 72), vcan2 (gets a
 # token-bucket qdisc in the test to provoke ENOBUFS), vcan3 (taken down and up).
-if(COMMAND st_add_vm_test)
+# st::firmware_core (the hardware-free firmware core) is built on the host only.
+if(COMMAND st_add_vm_test AND TARGET st::firmware_core)
   st_add_vm_test(link_can_vm_test SOURCES can_vm_test.cpp
     DEPS st::link st::core st::firmware_core
     MODULES vcan sch_tbf
