@@ -1,0 +1,6 @@
+# Servo profile (paper 2): corners on the gripper blob, image<->table homography,
+# gripper pose, PCA shape classes, pick-and-place setpoints and servo error.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+st_add_library(servo
+  SOURCES corners.cpp
+  DEPS st::core Eigen3::Eigen)
