@@ -64,18 +64,30 @@ ShapeAnalyzer::ShapeAnalyzer(int maxHeight)
 
 bool ShapeAnalyzer::describe(const PlaneView& mask, const Rect& bboxIn, uint8_t match,
                              ShapeDescriptor& d) {
-    d = ShapeDescriptor{};
     const Rect bbox = intersect(bboxIn, mask.bounds());
+    return describeImpl(bbox, [&](int x, int y) { return (mask.row(y)[x] & match) != 0; }, d);
+}
+
+bool ShapeAnalyzer::describe(const ClassMask& mask, int cls, const Blob& blob, int windowX, int windowY,
+                             ShapeDescriptor& d) {
+    if (cls < 0 || cls >= mask.classes()) return false;
+    const Rect window{windowX, windowY, mask.width(), mask.height()};
+    const Rect bbox = intersect(blob.bbox, window);
+    return describeImpl(bbox, [&](int x, int y) { return mask.test(cls, x - windowX, y - windowY); }, d);
+}
+
+template <typename IsSet>
+bool ShapeAnalyzer::describeImpl(const Rect& bbox, IsSet isSet, ShapeDescriptor& d) {
+    d = ShapeDescriptor{};
     if (bbox.empty() || 2 * size_t(bbox.height) > extremes_.size()) return false;
     // Moments relative to the bbox origin keep the sums small and exact in int64.
     int64_t m00 = 0, m10 = 0, m01 = 0, m20 = 0, m11 = 0, m02 = 0;
     int ne = 0;
     for (int y = 0; y < bbox.height; ++y) {
-        const uint8_t* row = mask.row(bbox.y + y) + bbox.x;
         int first = -1, last = -1;
         int64_t n = 0, sx = 0, sxx = 0;
         for (int x = 0; x < bbox.width; ++x) {
-            if (!(row[x] & match)) continue;
+            if (!isSet(bbox.x + x, bbox.y + y)) continue;
             if (first < 0) first = x;
             last = x;
             ++n;

@@ -6,6 +6,8 @@
 
 #include "core/image.h"
 #include "servo/homography.h"
+#include "vision/blob.h"
+#include "vision/class_mask.h"
 
 namespace st::servo {
 
@@ -59,8 +61,17 @@ public:
     // moments and the row extremes; false for an empty blob or a bbox taller than
     // configured.
     bool describe(const PlaneView& mask, const Rect& bbox, uint8_t match, ShapeDescriptor& out);
+    // A vision blob in the segmenter's bit-packed mask of the window at
+    // (windowX, windowY) (Segmenter::mask(), lastWindow()); results in frame
+    // coordinates. Other blobs of the same class inside the bbox count too: use the
+    // tracker's search window, or the largest-only filter, to keep them out.
+    bool describe(const ClassMask& mask, int cls, const Blob& blob, int windowX, int windowY,
+                  ShapeDescriptor& out);
 
 private:
+    template <typename IsSet>
+    bool describeImpl(const Rect& bbox, IsSet isSet, ShapeDescriptor& out);
+
     std::vector<Point2> extremes_, hull_;
 };
 

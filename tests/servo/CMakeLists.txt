@@ -7,5 +7,5 @@ if(STEREOTRACK_WITH_OPENCV)
     STEREOTRACK_OPENCV_SAMPLES="${STEREOTRACK_OPENCV_SAMPLES}")
 endif()
 st_add_test(servo_unit_test
-  SOURCES shape_test.cpp pick_place_test.cpp
+  SOURCES shape_test.cpp pick_place_test.cpp gripper_marker_test.cpp
   DEPS st::servo LABELS unit)

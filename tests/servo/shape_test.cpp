@@ -4,6 +4,7 @@
 #include <random>
 
 #include "servo/shape.h"
+#include "vision/segmenter.h"
 
 namespace st::servo {
 namespace {
@@ -123,6 +124,64 @@ TEST(Shape, ConcaveOrMergedBlobsAreUnknown) {
     ASSERT_TRUE(analyzer.describe(v, v.bounds(), 1, d));
     EXPECT_LT(d.solidity, 0.88);
     EXPECT_EQ(classifyShape(d), ShapeClass::kUnknown);
+}
+
+}  // namespace
+}  // namespace st::servo
+
+namespace st::servo {
+namespace {
+
+// The vision stage's segmenter finds the coloured parts; their shapes come from its
+// bit-packed mask. The moments must agree with the vision blob's own.
+TEST(Shape, ClassifiesBlobsFromTheVisionSegmenter) {
+    const int w = 320, h = 200;
+    Image img(w, h, PixelFormat::kRgb24);
+    for (int y = 0; y < h; ++y) std::fill(img.mutableRow(y), img.mutableRow(y) + 3 * w, uint8_t(128));
+    Plane scratch(w, h);
+    struct Part {
+        ShapeClass shape;
+        double x, y, size, aspect, angle;
+        Rgb colour;
+    };
+    const Part parts[] = {{ShapeClass::kCircle, 50, 50, 25, 1, 0, {220, 30, 40}},
+                          {ShapeClass::kSquare, 150, 60, 22, 1, 0.4, {40, 70, 210}},
+                          {ShapeClass::kRectangle, 250, 60, 35, 2.5, -0.7, {220, 30, 40}},
+                          {ShapeClass::kTriangle, 80, 140, 30, 1, 0.2, {40, 70, 210}},
+                          {ShapeClass::kEllipse, 220, 145, 40, 2, 1.0, {220, 30, 40}}};
+    for (const Part& p : parts) {
+        Plane one(w, h);
+        draw(one, p.shape, p.x, p.y, p.size, p.aspect, p.angle);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                if (one.view().at(x, y)) {
+                    uint8_t* px = img.mutableRow(y) + 3 * x;
+                    px[0] = p.colour.r, px[1] = p.colour.g, px[2] = p.colour.b;
+                }
+    }
+    SegmenterConfig cfg;
+    cfg.classes = {{HueWindow{245, 10, 100}, {50}}, {HueWindow{150, 180, 100}, {50}}};
+    cfg.maxWidth = w;
+    cfg.maxHeight = h;
+    cfg.openKernel = 1;
+    Segmenter seg(cfg);
+    BlobList blobs(16);
+    ASSERT_EQ(seg.process(img.view(), Rect{}, blobs), 0);
+    ASSERT_EQ(blobs.size(), std::size(parts));
+    ShapeAnalyzer analyzer(h);
+    for (const Part& p : parts) {
+        const Blob* match = nullptr;
+        for (const Blob& b : blobs)
+            if (std::hypot(b.cx - p.x, b.cy - p.y) < 5) match = &b;
+        ASSERT_NE(match, nullptr) << shapeName(p.shape);
+        ShapeDescriptor d;
+        ASSERT_TRUE(analyzer.describe(seg.mask(), match->cls, *match, 0, 0, d));
+        EXPECT_EQ(d.area, double(match->area));
+        EXPECT_NEAR(d.centroid.x, match->cx, 1e-9);
+        EXPECT_NEAR(d.centroid.y, match->cy, 1e-9);
+        EXPECT_NEAR(d.majorSigma * d.majorSigma + d.minorSigma * d.minorSigma, match->mu20 + match->mu02, 1e-6);
+        EXPECT_EQ(classifyShape(d), p.shape) << shapeName(p.shape);
+    }
 }
 
 }  // namespace
