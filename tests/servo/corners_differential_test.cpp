@@ -34,8 +34,11 @@ TEST_P(CornerResponse, MatchesOpenCvOnRoisIncludingImageEdges) {
         CornerDetector det(grey.cols, grey.rows, block);
         std::vector<float> out(size_t(grey.cols) * grey.rows);
         const Rect full = {0, 0, grey.cols, grey.rows};
+        // Corners and edges of the image, an interior blob-sized ROI, and once the whole
+        // frame (the others are blob-sized: that is the use, and it keeps ASan runs short).
+        const bool wholeFrame = std::string(name) == "left01.jpg";
         for (const Rect& roi : {Rect{0, 0, 80, 60}, Rect{grey.cols - 97, grey.rows - 41, 97, 41},
-                                Rect{200, 150, 123, 77}, full}) {
+                                Rect{200, 150, 123, 77}, wholeFrame ? full : Rect{0, grey.rows - 50, 64, 50}}) {
             SCOPED_TRACE(::testing::Message() << roi.x << "," << roi.y << " " << roi.width << "x" << roi.height);
             ASSERT_EQ(det.response(greyView(grey), roi, measure, 0.04, out.data(), roi.width), 0);
             double worst = 0;

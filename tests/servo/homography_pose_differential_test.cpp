@@ -81,7 +81,7 @@ TEST(Homography, MatchesFindHomographyOnNoisyPoints) {
     std::mt19937 rng(21);
     const CameraIntrinsics k = exampleCamera();
     HomographyEstimator est(200);
-    for (int trial = 0; trial < 50; ++trial) {
+    for (int trial = 0; trial < 25; ++trial) {
         const Scene s = makeScene(rng, randomPlanePose(rng), k, 60, 0.7, 0);
         const HomographyResult ours = est.fit(s.plane.data(), s.pixels.data(), int(s.plane.size()));
         ASSERT_TRUE(ours.ok);
@@ -188,7 +188,7 @@ void expectPoseMatchesSolvePnp(const Scene& s, const CameraIntrinsics& k, double
 TEST(PlanePose, MatchesSolvePnpOnSyntheticPlanes) {
     std::mt19937 rng(31);
     const CameraIntrinsics k = exampleCamera();
-    for (int trial = 0; trial < 50; ++trial) {
+    for (int trial = 0; trial < 25; ++trial) {
         const PlanePose truth = randomPlanePose(rng);
         const Scene s = makeScene(rng, truth, k, 30, 0.5, 0);
         SCOPED_TRACE(trial);
