@@ -5,17 +5,18 @@ set(STEREOTRACK_VM_RUNNER ${PROJECT_SOURCE_DIR}/tests/vm/st-vm CACHE INTERNAL ""
 
 # st_add_vm_test(<name> [SOURCES ... [DEPS ...]] [COMMAND prog args...]
 #                [ARCH x86_64|arm64] [MODULES "mod param=value..." ...]
-#                [SETUP "busybox shell command" ...] [VM_ARGS ...]
+#                [SETUP "busybox shell command" ...] [VM_ARGS ...] [LAUNCHER prog...]
 #                [LABELS ...] [TIMEOUT s] [ARGS ...])
 # With SOURCES: a GoogleTest executable <name> (like st_add_test) run inside the guest
 # with ARGS. With COMMAND instead: that command line is run inside the guest. The whole
 # executable runs in one boot: one guest per test binary, not per test case.
+# LAUNCHER is put before the command inside the guest (e.g. tests/vm/with-udev).
 # Labelled "vm" (plus LABELS); exit 77 (skip) when qemu or the kernel is absent.
 # A SETUP string is one busybox sh command run before the chroot (use && to chain; a
 # ';' would split the CMake list).
 function(st_add_vm_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT;ARCH"
-                        "SOURCES;DEPS;LABELS;ARGS;MODULES;SETUP;VM_ARGS;COMMAND" ${ARGN})
+                        "SOURCES;DEPS;LABELS;ARGS;MODULES;SETUP;VM_ARGS;COMMAND;LAUNCHER" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
   endif()
@@ -49,7 +50,7 @@ function(st_add_vm_test name)
   else()
     message(FATAL_ERROR "st_add_vm_test(${name}): give SOURCES or COMMAND")
   endif()
-  add_test(NAME ${name} COMMAND ${vm} -- ${cmd})
+  add_test(NAME ${name} COMMAND ${vm} -- ${ARG_LAUNCHER} ${cmd})
   set_tests_properties(${name} PROPERTIES LABELS "vm;${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
     SKIP_RETURN_CODE 77)
 endfunction()

@@ -12,3 +12,18 @@ if(TARGET st::capture_v4l2)
     MODULES "vivid n_devs=1 node_types=0x1 num_inputs=1 input_types=0x0"
     TIMEOUT 120)
 endif()
+
+if(TARGET st::capture_libcamera)
+  # vimc is not in Debian's kernel: built once from linux-source (cached, see
+  # tests/vm/build-vimc.sh) before the test that loads it
+  add_test(NAME vimc_module COMMAND ${PROJECT_SOURCE_DIR}/tests/vm/build-vimc.sh)
+  set_tests_properties(vimc_module PROPERTIES LABELS vm TIMEOUT 600 SKIP_RETURN_CODE 77
+    FIXTURES_SETUP vimc RESOURCE_LOCK vimc_build)
+  # libcamera finds cameras through udev: tests/vm/with-udev starts it in the guest
+  st_add_vm_test(libcamera_vm_test SOURCES libcamera_vm_test.cpp DEPS st::capture_libcamera
+    MODULES vimc LAUNCHER ${PROJECT_SOURCE_DIR}/tests/vm/with-udev
+    TIMEOUT 240)
+  set_tests_properties(libcamera_vm_test PROPERTIES FIXTURES_REQUIRED vimc)
+  st_add_test(libcamera_unit_test SOURCES libcamera_unit_test.cpp DEPS st::capture_libcamera
+    LABELS unit)
+endif()

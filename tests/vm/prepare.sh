@@ -18,17 +18,25 @@ st_vm_prepare() {
   fi
   local kver
   kver=$(basename "$deb" | sed -e 's/^linux-image-//' -e 's/_.*$//')
-  local dir=$cache/guest-$kver
-  # the stamp names the inputs: a changed init script or package rebuilds the guest
-  local stamp
-  stamp=$(basename "$deb")-$(cat "$here/guest-init.sh" "$here/prepare.sh" | md5sum | cut -c1-8)
+  # The folder is named for its inputs (package, init script, this file), so that
+  # worktrees with other versions of the harness sharing the cache do not rebuild a
+  # guest under each other's feet.
+  local hash
+  hash=$( (basename "$deb"; cat "$here/guest-init.sh" "$here/prepare.sh") | md5sum | cut -c1-8)
+  local dir=$cache/guest-$kver-$hash stamp=$hash
   if [ -f "$dir/stamp" ] && [ "$(cat "$dir/stamp")" = "$stamp" ]; then
+    touch "$dir/stamp"  # in use: keeps it from being pruned
     echo "$dir"
     return 0
   fi
   mkdir -p "$cache" || return 125
   (
     flock 9
+    # guests of other harness versions unused for two days go (each is ~400 MB)
+    local old
+    for old in $(find "$cache" -mindepth 2 -maxdepth 2 -path "*/guest-*/stamp" -mtime +2 2>/dev/null); do
+      rm -rf "$(dirname "$old")"
+    done
     if [ -f "$dir/stamp" ] && [ "$(cat "$dir/stamp")" = "$stamp" ]; then exit 0; fi
     st_vm_build_guest "$cache" "$deb_arch" "$deb" "$kver" "$dir" "$here" "$stamp" >&2
   ) 9>"$cache/.lock-$deb_arch" || return 125
@@ -44,7 +52,11 @@ st_vm_build_guest() {
   rm -rf "$dir"
   mkdir -p "$dir/root"
   dpkg-deb -x "$deb" "$dir/root"
-  # kernel-side test modules built out of tree (vimc) keep living beside the tree
+  # test modules built out of tree (vimc, tests/vm/build-vimc.sh) are kept beside it
+  if ls "$cache/extra-$kver"/*.ko >/dev/null 2>&1; then
+    mkdir -p "$dir/root/lib/modules/$kver/extra"
+    cp "$cache/extra-$kver"/*.ko "$dir/root/lib/modules/$kver/extra/"
+  fi
   depmod -b "$dir/root" "$kver"
   cp "$dir/root/boot/vmlinuz-$kver" "$dir/vmlinuz"
 

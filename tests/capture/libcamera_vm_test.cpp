@@ -1,0 +1,130 @@
+// The libcamera source against a real libcamera camera: vimc (virtual sensor ->
+// debayer -> scaler -> capture, a media-controller pipeline libcamera drives like a
+// MIPI CSI board's) in the x86-64 guest, with udev running (tests/vm/with-udev).
+#include <algorithm>
+#include <cerrno>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "capture/libcamera_source.h"
+#include "core/clock.h"
+
+namespace st {
+namespace {
+
+constexpr const char* kVimcSensorB = "platform/vimc.0 Sensor B";
+
+struct Rgb {
+    int r, g, b;
+};
+
+Rgb pixelAt(const ImageView& im, int x, int y) {
+    const uint8_t* p = im.row(y) + 3 * x;
+    return im.format == PixelFormat::kRgb24 ? Rgb{p[0], p[1], p[2]} : Rgb{p[2], p[1], p[0]};
+}
+
+TEST(LibcameraVimc, ListsTheVimcCamera) {
+    const auto cams = listLibcameraCameras();
+    const auto it = std::find_if(cams.begin(), cams.end(),
+                                 [](const LibcameraCameraInfo& c) { return c.id == kVimcSensorB; });
+    ASSERT_NE(it, cams.end()) << "cameras: " << cams.size();
+    EXPECT_FALSE(it->formats.empty());
+}
+
+TEST(LibcameraVimc, RefusesNv12WhichVimcCannotGiveAndNamesTheProposal) {
+    LibcameraConfig cfg;
+    cfg.cameraId = kVimcSensorB;
+    cfg.format = PixelFormat::kNv12;
+    cfg.width = 640;
+    cfg.height = 480;
+    LibcameraSource src(cfg);
+    EXPECT_EQ(src.start(), -EINVAL);
+    EXPECT_NE(src.lastError().find("proposes"), std::string::npos) << src.lastError();
+}
+
+TEST(LibcameraVimc, UnknownCameraListsTheOnesThere) {
+    LibcameraConfig cfg;
+    cfg.cameraId = "platform/vimc.0 Sensor Z";
+    LibcameraSource src(cfg);
+    EXPECT_EQ(src.start(), -ENODEV);
+    EXPECT_NE(src.lastError().find(kVimcSensorB), std::string::npos) << src.lastError();
+}
+
+TEST(LibcameraVimc, StreamsAHundredFramesRecyclingTheBuffers) {
+    LibcameraConfig cfg;
+    cfg.cameraId = kVimcSensorB;
+    cfg.format = PixelFormat::kNv12;
+    cfg.allowOtherFormat = true;  // vimc: RGB only
+    cfg.width = 384;  // vimc sizes: widths multiples of 6 (libcamera vimc pipeline)
+    cfg.height = 240;
+    cfg.buffers = 4;
+    LibcameraSource src(cfg);
+    ASSERT_EQ(src.start(), 0) << src.lastError();
+    ASSERT_TRUE(src.format() == PixelFormat::kRgb24 || src.format() == PixelFormat::kBgr24);
+    EXPECT_EQ(src.width(), 384);
+    EXPECT_EQ(src.height(), 240);
+    EXPECT_GE(src.stride(), 384 * 3);
+    std::vector<int64_t> stamps;
+    std::vector<uint64_t> sequences;
+    std::set<const uint8_t*> buffers;
+    std::vector<uint8_t> firstRow;
+    const int64_t t0 = monotonicNs();
+    constexpr int kFrames = 100;
+    for (int i = 0; i < kFrames; ++i) {
+        Frame f;
+        ASSERT_EQ(src.next(f, 10000), 0) << "frame " << i << ": " << src.lastError();
+        ASSERT_EQ(f.image.width, 384);
+        stamps.push_back(f.timestampNs);
+        sequences.push_back(f.sequence);
+        buffers.insert(f.image.data);
+        // vimc's sensor draws colour bars that reach the capture node through its
+        // debayer and scaler: a still picture (the same in every frame), white on the
+        // left, several distinct colours along a row
+        const uint8_t* mid = f.image.row(f.image.height / 2);
+        if (i == 10) firstRow.assign(mid, mid + 3 * f.image.width);
+        if (i == kFrames - 1) {
+            EXPECT_TRUE(std::equal(firstRow.begin(), firstRow.end(), mid)) << "the picture changed";
+            const Rgb left = pixelAt(f.image, 4, f.image.height / 2);
+            EXPECT_GT(std::min({left.r, left.g, left.b}), 150) << "white bar";
+            EXPECT_LT(std::max({left.r, left.g, left.b}) - std::min({left.r, left.g, left.b}), 12);
+            std::vector<Rgb> colours;
+            for (int x = 0; x < f.image.width; ++x) {
+                const Rgb c = pixelAt(f.image, x, f.image.height / 2);
+                const bool seen = std::any_of(colours.begin(), colours.end(), [&](const Rgb& o) {
+                    return std::abs(o.r - c.r) + std::abs(o.g - c.g) + std::abs(o.b - c.b) < 40;
+                });
+                if (!seen) colours.push_back(c);
+            }
+            EXPECT_GE(colours.size(), 6u) << "distinct colours along a row";
+        }
+        src.release(f);
+    }
+    uint64_t gaps = 0;
+    for (size_t i = 1; i < stamps.size(); ++i) {
+        ASSERT_GT(stamps[i], stamps[i - 1]) << i;
+        ASSERT_GT(sequences[i], sequences[i - 1]) << i;
+        gaps += sequences[i] - sequences[i - 1] - 1;
+    }
+    EXPECT_GE(stamps.front(), t0 - 1'000'000'000);  // CLOCK_MONOTONIC
+    EXPECT_LE(stamps.back(), monotonicNs());
+    const auto c = src.counters();
+    EXPECT_EQ(c.delivered, uint64_t(kFrames));
+    EXPECT_EQ(c.dropped, gaps);
+    EXPECT_EQ(c.errors, 0u);
+    // the pipeline's own buffers, recycled: no more distinct ones than were allocated
+    EXPECT_LE(buffers.size(), size_t(LibcameraSource::kMaxBuffers));
+    EXPECT_GE(buffers.size(), 2u);
+    EXPECT_LT(buffers.size(), size_t(kFrames));
+    src.stop();
+}
+
+// Not tested here: the camera vanishing. libcamera 0.0.3 aborts the process in
+// PipelineHandler::stop() after vimc is unbound mid-stream, and with the camera idle it
+// kept listing it (hotplug removal not seen). The no-camera path is tested on the host,
+// which has no camera (libcamera_unit_test).
+
+}  // namespace
+}  // namespace st
