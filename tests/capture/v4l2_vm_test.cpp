@@ -4,13 +4,17 @@
 #include <fcntl.h>
 #include <linux/videodev2.h>
 #include <sys/ioctl.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstring>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <new>
 #include <set>
 #include <string>
 #include <vector>
@@ -21,6 +25,17 @@
 #include "capture/v4l2_device.h"
 #include "capture/v4l2_source.h"
 #include "core/clock.h"
+
+// Heap allocations made by this thread, to show that streaming allocates nothing per
+// frame (replacing the global operator new is the one portable hook).
+thread_local uint64_t gAllocations = 0;
+void* operator new(size_t n) {
+    ++gAllocations;
+    if (void* p = std::malloc(n ? n : 1)) return p;
+    throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, size_t) noexcept { std::free(p); }
 
 namespace st {
 namespace {
@@ -230,6 +245,54 @@ TEST(V4l2Vivid, StreamsMoreThanAHundredFramesInOrderWithoutCopies) {
     // zero copy: every frame was one of the driver's mmap buffers
     EXPECT_LE(int(buffers.size()), src.negotiated().buffers);
     EXPECT_GE(buffers.size(), 2u);
+}
+
+int64_t threadCpuNs() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return int64_t(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+int64_t threadUserNs() {
+    rusage u{};
+    getrusage(RUSAGE_THREAD, &u);
+    return int64_t(u.ru_utime.tv_sec) * 1'000'000'000 + u.ru_utime.tv_usec * 1000;
+}
+
+int64_t threadSystemNs() {
+    rusage u{};
+    getrusage(RUSAGE_THREAD, &u);
+    return int64_t(u.ru_stime.tv_sec) * 1'000'000'000 + u.ru_stime.tv_usec * 1000;
+}
+
+// The capture path's cost per frame, on the thread that calls next()/release():
+// CPU time including the ioctls' kernel side. Under TCG (instruction translation, kernel
+// code included) this is many times the native cost, so it is printed for
+// docs/PERFORMANCE.md and only guarded against gross regressions here; the issue's
+// 50 us native floor needs a native V4L2 device to be measured (see PERFORMANCE.md).
+TEST(V4l2Vivid, StreamingAllocatesNothingAndCostsLittleUserCpuPerFrame) {
+    V4l2Source src(config(V4l2Format::kYuyv));
+    ASSERT_EQ(src.start(), 0) << src.lastError();
+    Frame f;
+    for (int i = 0; i < 5; ++i) {  // past start-up
+        ASSERT_EQ(src.next(f, 5000), 0);
+        src.release(f);
+    }
+    constexpr int kFrames = 60;
+    const uint64_t allocations = gAllocations;
+    const int64_t user0 = threadUserNs(), sys0 = threadSystemNs(), cpu0 = threadCpuNs();
+    for (int i = 0; i < kFrames; ++i) {
+        ASSERT_EQ(src.next(f, 5000), 0);
+        src.release(f);
+    }
+    const int64_t userPerFrame = (threadUserNs() - user0) / kFrames;
+    const int64_t sysPerFrame = (threadSystemNs() - sys0) / kFrames;
+    const int64_t cpuPerFrame = (threadCpuNs() - cpu0) / kFrames;
+    EXPECT_EQ(gAllocations, allocations) << "heap allocations while streaming";
+    std::printf("v4l2 capture, YUYV 320x180, per frame under TCG: thread CPU %.1f us "
+                "(user %.1f us, system incl. the driver's ioctls %.1f us)\n",
+                cpuPerFrame / 1e3, userPerFrame / 1e3, sysPerFrame / 1e3);
+    EXPECT_LT(cpuPerFrame, 2'000'000) << "2 ms of CPU per frame even under TCG: a regression";
 }
 
 TEST(V4l2Vivid, ControlsChangeThePictureAndTheLockFreezesAutoGain) {
