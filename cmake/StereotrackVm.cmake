@@ -20,16 +20,25 @@ function(st_add_vm_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
   endif()
-  if(NOT ARG_ARCH)
-    # a cross build's binaries run on the guest of their own architecture
-    if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
-      set(ARG_ARCH arm64)
-    else()
-      set(ARG_ARCH x86_64)
+  # VM tests are registered by the host build only: cross builds run unit tests under
+  # qemu-user, and their tests may link host-only targets (firmware core). An aarch64
+  # test for the arm64 guest is built with st_add_aarch64_program (below) and run with
+  # COMMAND ${<name>_AARCH64} ARCH arm64.
+  # The executable is still declared (not built by default, linking the dependencies
+  # that exist) so that callers may set properties on it.
+  if(CMAKE_CROSSCOMPILING)
+    if(ARG_SOURCES)
+      add_executable(${name} EXCLUDE_FROM_ALL ${ARG_SOURCES})
+      foreach(dep IN LISTS ARG_DEPS)
+        if(TARGET ${dep})
+          target_link_libraries(${name} PRIVATE ${dep})
+        endif()
+      endforeach()
     endif()
+    return()
   endif()
-  if(CMAKE_CROSSCOMPILING AND NOT CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
-    return()  # no guest for this architecture (armhf)
+  if(NOT ARG_ARCH)
+    set(ARG_ARCH x86_64)
   endif()
   math(EXPR guest_timeout "${ARG_TIMEOUT} - 10")
   set(vm ${STEREOTRACK_VM_RUNNER} --arch ${ARG_ARCH} --timeout ${guest_timeout})
