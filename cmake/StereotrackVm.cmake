@@ -18,7 +18,7 @@ function(st_add_vm_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT;ARCH"
                         "SOURCES;DEPS;LABELS;ARGS;MODULES;SETUP;VM_ARGS;COMMAND;LAUNCHER" ${ARGN})
   if(NOT ARG_TIMEOUT)
-    set(ARG_TIMEOUT 120)
+    set(ARG_TIMEOUT 180)  # seconds on a quiet machine; emulation on a loaded one is slow
   endif()
   # VM tests are registered by the host build only: cross builds run unit tests under
   # qemu-user, and their tests may link host-only targets (firmware core). An aarch64

@@ -10,7 +10,7 @@ if(TARGET st::capture_v4l2)
   # vivid: one webcam-type capture input (fixed sizes and rates, like a UVC camera)
   st_add_vm_test(v4l2_vm_test SOURCES v4l2_vm_test.cpp DEPS st::capture_v4l2
     MODULES "vivid n_devs=1 node_types=0x1 num_inputs=1 input_types=0x0"
-    TIMEOUT 120)
+    TIMEOUT 240)
 endif()
 
 if(TARGET st::capture_libcamera)
@@ -22,7 +22,7 @@ if(TARGET st::capture_libcamera)
   # libcamera finds cameras through udev: tests/vm/with-udev starts it in the guest
   st_add_vm_test(libcamera_vm_test SOURCES libcamera_vm_test.cpp DEPS st::capture_libcamera
     MODULES vimc LAUNCHER ${PROJECT_SOURCE_DIR}/tests/vm/with-udev
-    TIMEOUT 240)
+    TIMEOUT 300)
   set_tests_properties(libcamera_vm_test PROPERTIES FIXTURES_REQUIRED vimc)
   st_add_test(libcamera_unit_test SOURCES libcamera_unit_test.cpp DEPS st::capture_libcamera
     LABELS unit)

@@ -14,5 +14,5 @@ if(STEREOTRACK_AARCH64_CXX AND NOT CMAKE_CROSSCOMPILING AND TARGET st::gpio
     LIBS -lgpiod -lgtest -lgtest_main)
   # gpio_keys binds the board's power-button key to line 3: a line the kernel holds
   st_add_vm_test(gpio_vm_test COMMAND ${gpio_vm_test_AARCH64} ARCH arm64 MODULES gpio_keys
-    TIMEOUT 90)
+    TIMEOUT 180)
 endif()

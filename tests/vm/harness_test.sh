@@ -5,7 +5,7 @@
 # usage: harness_test.sh ST-VM AARCH64-PROBE
 set -uo pipefail
 vm=$1 probe=$2
-out=$("$vm" --arch arm64 --timeout 60 -- "$probe" "two words" "it's" '$HOME;`x`' 2>&1)
+out=$("$vm" --arch arm64 --timeout 160 -- "$probe" "two words" "it's" '$HOME;`x`' 2>&1)
 rc=$?
 echo "$out"
 [ $rc = 77 ] && exit 77
