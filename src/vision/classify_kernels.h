@@ -31,7 +31,10 @@ void classifyRowSimd(const CompiledClass* classes, int count, const RowInput& in
 // The scalar per-pixel test (the reference the SIMD kernels match bit for bit).
 uint8_t classBits(const CompiledClass* classes, int count, Rgb c);
 
-// Name of the SIMD target classifyRowSimd() dispatches to on this CPU.
+// Name of the SIMD target classifyRowSimd() dispatches to on this CPU, and the Highway
+// targets compiled in (bits of HWY_TARGETS; tests force each with
+// hwy::SetSupportedTargetsForTest).
 const char* simdTargetName();
+int64_t compiledTargets();
 
 }  // namespace st::kernels
