@@ -26,6 +26,13 @@ struct Blob {
     double elongation = 1;  // majorAxis / minorAxis (PCA shape measure, paper 2)
 };
 
+// Derives orientation, axes and elongation from the central moments (done by the
+// labeller; call again after changing the moments).
+void computeShape(Blob& b);
+
+// The blob that covers both (moments combined exactly); class and window of `a`.
+Blob mergeBlobs(const Blob& a, const Blob& b);
+
 // Fixed-capacity list of blobs: storage reserved at set-up, push() never allocates and
 // counts what did not fit.
 class BlobList {
@@ -44,10 +51,12 @@ public:
         return true;
     }
     std::span<const Blob> blobs() const { return blobs_; }
+    std::span<Blob> mutableBlobs() { return blobs_; }
     size_t size() const { return blobs_.size(); }
     size_t capacity() const { return blobs_.capacity(); }
     size_t dropped() const { return dropped_; }
     const Blob& operator[](size_t i) const { return blobs_[i]; }
+    void erase(size_t i) { blobs_.erase(blobs_.begin() + ptrdiff_t(i)); }
     auto begin() const { return blobs_.begin(); }
     auto end() const { return blobs_.end(); }
 

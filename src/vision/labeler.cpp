@@ -169,14 +169,7 @@ Blob Labeler::makeBlob(const Label& l, int cls, int dx, int dy, int window) {
     b.mu20 = double(l.sxx) / a - mx * mx;
     b.mu02 = double(l.syy) / a - my * my;
     b.mu11 = double(l.sxy) / a - mx * my;
-    b.orientation = 0.5 * std::atan2(2 * b.mu11, b.mu20 - b.mu02);
-    const double mean = (b.mu20 + b.mu02) / 2;
-    const double dev = std::hypot((b.mu20 - b.mu02) / 2, b.mu11);
-    // Eigenvalues of the covariance, each pixel a unit square (+1/12 per axis).
-    const double l1 = mean + dev + 1.0 / 12, l2 = std::max(mean - dev, 0.0) + 1.0 / 12;
-    b.majorAxis = 4 * std::sqrt(l1);
-    b.minorAxis = 4 * std::sqrt(l2);
-    b.elongation = b.majorAxis / b.minorAxis;
+    computeShape(b);
     return b;
 }
 

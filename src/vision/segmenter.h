@@ -27,6 +27,13 @@ struct SegmenterConfig {
     int openKernel = 3;   // opening (erode, dilate) kernel, odd; 1 = none
     int closeKernel = 1;  // closing after the opening, odd; 1 = none
     Connectivity connectivity = Connectivity::k8;
+    // Sub-pixel centroids from the edge's partial coverage (subpixel.h); otherwise the
+    // centroid of the binary mask (as cv::connectedComponentsWithStats).
+    bool refineCentroids = true;
+    // One colour per object: a blob sharing more than this fraction of its edge with a
+    // larger blob of another class (within 2 px) is taken as part of it and merged into
+    // it, e.g. the shaded side of an orange candy that reads as red. 0 = off.
+    double mergeTouchingFraction = 0;
     int maxLabels = 0;  // see Labeler
 };
 
@@ -66,6 +73,9 @@ public:
     const SegmenterStats& stats() const { return stats_; }
 
 private:
+    double contactFraction(const Blob& a, const Blob& b, int dx, int dy) const;
+    void mergeTouching(BlobList& out, size_t first, int dx, int dy);
+
     SegmenterConfig config_;
     Classifier classifier_;
     ClassMask mask_, scratch_;

@@ -67,16 +67,49 @@ SampleStats sampleStats(std::span<const Rgb> samples) {
     return s;
 }
 
-HueWindow hueWindow(const SampleStats& s, const TeachOptions& o, bool limitValue) {
+// Hue offsets of the samples from `centre` that pass the window's saturation and value
+// tests (only those can be accepted or rejected by hue).
+std::vector<int> hueOffsets(std::span<const Rgb> samples, double centre, const HueWindow& m) {
+    std::vector<int> out;
+    const int c = int(std::lround(centre)) & 255;
+    for (Rgb p : samples) {
+        const Hsv h = toHsv(p);
+        if (h.s == 0 || 255 * (h.v - std::min({p.r, p.g, p.b})) < m.satMin * h.v) continue;
+        if (h.v < m.valMin || h.v > m.valMax) continue;
+        out.push_back(hueDifference(h.h, c));
+    }
+    return out;
+}
+
+double percentile(std::vector<int> v, double p) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    return v[size_t(std::clamp(p * double(v.size() - 1), 0.0, double(v.size() - 1)))];
+}
+
+// Limits from the spread (mean +- spread * sd + margin), then each end of the arc pulled
+// in to halfway between the target's own extreme (2nd / 98th percentile) and the
+// nearest background hue inside the window on that side, so that neighbouring colours
+// (red and orange, say) split between them instead of overlapping.
+HueWindow hueWindow(const SampleStats& s, std::span<const Rgb> target, std::span<const Rgb> background,
+                    const TeachOptions& o, bool limitValue) {
     const double half = std::min(127.0, o.spread * s.hueSd + o.hueMargin);
     HueWindow m;
-    m.hueLo = uint8_t(int(std::floor(s.hue - half)) & 255);
-    m.hueHi = uint8_t(int(std::ceil(s.hue + half)) & 255);
     m.satMin = std::max<uint8_t>(1, clampByte(s.sat.mean - o.spread * s.sat.sd - o.satMargin));
     if (limitValue) {
         m.valMin = clampByte(s.val.mean - o.spread * s.val.sd - o.valMargin);
         m.valMax = clampByte(s.val.mean + o.spread * s.val.sd + o.valMargin);
     }
+    double lo = -half, hi = half;
+    const std::vector<int> own = hueOffsets(target, s.hue, m);
+    const double ownLo = percentile(own, 0.02), ownHi = percentile(own, 0.98);
+    for (int e : hueOffsets(background, s.hue, m)) {
+        if (e > ownHi && e <= hi) hi = std::floor((ownHi + e) / 2.0);
+        if (e < ownLo && e >= lo) lo = std::ceil((ownLo + e) / 2.0);
+    }
+    const int c = int(std::lround(s.hue));
+    m.hueLo = uint8_t((c + int(lo)) & 255);
+    m.hueHi = uint8_t((c + int(hi)) & 255);
     return m;
 }
 
@@ -122,12 +155,35 @@ std::vector<Rgb> samplesAround(const ImageView& image, int x, int y, int radius)
     return out;
 }
 
+int clickRadius(const ImageView& image, int x, int y, const TeachOptions& o) {
+    if (o.clickRadius > 0) return o.clickRadius;
+    int r = 2;
+    for (; r < o.maxClickRadius; ++r) {
+        const std::vector<Rgb> inner = samplesAround(image, x, y, r);
+        double m[3] = {0, 0, 0};
+        for (Rgb p : inner) m[0] += p.r, m[1] += p.g, m[2] += p.b;
+        for (double& v : m) v /= double(std::max<size_t>(1, inner.size()));
+        int ring = 0, similar = 0;
+        for (int yy = y - r - 1; yy <= y + r + 1; ++yy)
+            for (int xx = x - r - 1; xx <= x + r + 1; ++xx) {
+                if (std::max(std::abs(xx - x), std::abs(yy - y)) != r + 1) continue;
+                if (xx < 0 || yy < 0 || xx >= image.width || yy >= image.height || !hasColour(image, xx, yy))
+                    continue;
+                const Rgb p = pixelColour(image, xx, yy);
+                ++ring;
+                similar += std::hypot(std::hypot(p.r - m[0], p.g - m[1]), p.b - m[2]) < 60;
+            }
+        if (ring == 0 || similar < 0.8 * ring) break;
+    }
+    return r;
+}
+
 TeachResult teachFromSamples(std::span<const Rgb> target, std::span<const Rgb> background,
                              const TeachOptions& o) {
     const SampleStats s = sampleStats(target);
     auto eval = [&](const ColourModel& m) { return evaluate(m, s, target, background, o); };
     switch (o.choice) {
-        case ModelChoice::kHueWindow: return eval(hueWindow(s, o, false));
+        case ModelChoice::kHueWindow: return eval(hueWindow(s, target, background, o, false));
         case ModelChoice::kHueSatRadius: return eval(hueSatRadius(s, o));
         case ModelChoice::kRgbBox: return eval(rgbBox(s, o));
         case ModelChoice::kAuto: break;
@@ -136,9 +192,9 @@ TeachResult teachFromSamples(std::span<const Rgb> target, std::span<const Rgb> b
     // A target without a usable hue goes straight to RGB.
     std::vector<TeachResult> tried;
     if (s.sat.mean >= o.minSatForHue) {
-        tried.push_back(eval(hueWindow(s, o, false)));
+        tried.push_back(eval(hueWindow(s, target, background, o, false)));
         if (tried.back().separates) return tried.back();
-        tried.push_back(eval(hueWindow(s, o, true)));
+        tried.push_back(eval(hueWindow(s, target, background, o, true)));
         if (tried.back().separates) return tried.back();
     }
     tried.push_back(eval(rgbBox(s, o)));
@@ -153,7 +209,7 @@ TeachResult teachFromSamples(std::span<const Rgb> target, std::span<const Rgb> b
 
 TeachResult teachFromClick(const ImageView& image, int x, int y, std::span<const Rgb> background,
                            const TeachOptions& o) {
-    const std::vector<Rgb> target = samplesAround(image, x, y, o.clickRadius);
+    const std::vector<Rgb> target = samplesAround(image, x, y, clickRadius(image, x, y, o));
     return teachFromSamples(target, background, o);
 }
 
@@ -161,7 +217,7 @@ std::vector<TeachResult> teachFromClicks(const ImageView& image,
                                          std::span<const std::pair<int, int>> clicks,
                                          std::span<const Rgb> scene, const TeachOptions& o) {
     std::vector<std::vector<Rgb>> samples;
-    for (auto [x, y] : clicks) samples.push_back(samplesAround(image, x, y, o.clickRadius));
+    for (auto [x, y] : clicks) samples.push_back(samplesAround(image, x, y, clickRadius(image, x, y, o)));
     std::vector<TeachResult> out;
     for (size_t i = 0; i < clicks.size(); ++i) {
         std::vector<Rgb> background(scene.begin(), scene.end());

@@ -21,7 +21,11 @@ enum class ModelChoice : uint8_t { kAuto, kHueWindow, kHueSatRadius, kRgbBox };
 
 struct TeachOptions {
     ModelChoice choice = ModelChoice::kAuto;
-    int clickRadius = 3;    // the click's square is (2r+1)^2 pixels
+    // The click's square is (2r+1)^2 pixels. 0: grown from r = 2 while at least 80% of
+    // each new ring stays within an RGB distance of 60 of the square's mean, up to
+    // maxClickRadius (stops at the object's edge, so small and large targets both work).
+    int clickRadius = 0;
+    int maxClickRadius = 10;
     double spread = 3.0;    // limits at mean +- spread * standard deviation ...
     int hueMargin = 4;      // ... widened by these margins (LSB)
     int satMargin = 24;
@@ -42,6 +46,9 @@ struct TeachResult {
 
 // Samples of the square around (x, y), clipped to the image.
 std::vector<Rgb> samplesAround(const ImageView& image, int x, int y, int radius);
+
+// The click square's radius per TeachOptions (clickRadius, or grown when it is 0).
+int clickRadius(const ImageView& image, int x, int y, const TeachOptions& options);
 
 TeachResult teachFromSamples(std::span<const Rgb> target, std::span<const Rgb> background = {},
                              const TeachOptions& options = {});
