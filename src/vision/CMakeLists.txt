@@ -1,7 +1,7 @@
 find_package(hwy REQUIRED)
 
 st_add_library(vision
-  SOURCES colour_model.cpp pixel_colour.cpp class_mask.cpp classifier.cpp
+  SOURCES colour_model.cpp class_mask.cpp classifier.cpp
           classify_scalar.cpp classify_hwy.cpp morphology.cpp labeler.cpp segmenter.cpp subpixel.cpp
           blob.cpp
           teach.cpp

@@ -332,15 +332,6 @@ HWY_INLINE void greyBlock(const CompiledClass* classes, int count, const uint8_t
     }
 }
 
-int bayerSite(PixelFormat f, bool red) {
-    switch (f) {
-        case PixelFormat::kBayerRggb: return red ? 0 : 3;
-        case PixelFormat::kBayerBggr: return red ? 3 : 0;
-        case PixelFormat::kBayerGrbg: return red ? 1 : 2;
-        default: return red ? 2 : 1;
-    }
-}
-
 void ClassifyRow(const CompiledClass* classesIn, int count, const RowInput& in, RowOutput out) {
     const D8 d8;
     const int n8 = int(hn::Lanes(d8));
@@ -402,7 +393,7 @@ void ClassifyRow(const CompiledClass* classesIn, int count, const RowInput& in, 
             break;
         }
         default: {
-            const int ri = bayerSite(in.format, true), bi = bayerSite(in.format, false);
+            const int ri = bayerRedSite(in.format), bi = bayerBlueSite(in.format);
             int x = 0;
             for (; x + n8 <= width; x += n8)
                 bayerBlock(classes, count, in.row + x, in.row1 + x, ri, bi, w, x, n8);

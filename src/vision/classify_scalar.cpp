@@ -40,16 +40,6 @@ bool matches(const CompiledClass& c, Rgb px) {
     return false;
 }
 
-constexpr int bayerIndex(PixelFormat f, bool red) {
-    // Index in the cell (row * 2 + column) of R (red) or B.
-    switch (f) {
-        case PixelFormat::kBayerRggb: return red ? 0 : 3;
-        case PixelFormat::kBayerBggr: return red ? 3 : 0;
-        case PixelFormat::kBayerGrbg: return red ? 1 : 2;
-        default: return red ? 2 : 1;
-    }
-}
-
 }  // namespace
 
 uint8_t classBits(const CompiledClass* classes, int count, Rgb c) {
@@ -97,7 +87,7 @@ void classifyRowScalar(const CompiledClass* classes, int count, const RowInput& 
             }
             break;
         default: {  // Bayer: one decision per complete 2x2 cell
-            const int ri = bayerIndex(in.format, true), bi = bayerIndex(in.format, false);
+            const int ri = bayerRedSite(in.format), bi = bayerBlueSite(in.format);
             for (int x = 0; x + 1 < in.width; x += 2) {
                 const uint8_t cell[4] = {p[x], p[x + 1], in.row1[x], in.row1[x + 1]};
                 const int g = (cell[0] + cell[1] + cell[2] + cell[3] - cell[ri] - cell[bi] + 1) >> 1;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <type_traits>
 
 #include "core/image.h"
 #include "vision/colour_model.h"
@@ -51,7 +52,63 @@ inline bool hasColour(const ImageView& image, int x, int y) {
     return (x | 1) < image.width && (y | 1) < image.height;
 }
 
+// Byte offsets of R and B in a Bayer 2x2 cell (row * 2 + column).
+constexpr int bayerRedSite(PixelFormat f) {
+    return f == PixelFormat::kBayerRggb ? 0 : f == PixelFormat::kBayerBggr ? 3 : f == PixelFormat::kBayerGrbg ? 1 : 2;
+}
+constexpr int bayerBlueSite(PixelFormat f) { return 3 - bayerRedSite(f); }
+
+// Colour at (x, y) for a format known at compile time (inside the image, hasColour()).
+template <PixelFormat F>
+inline Rgb pixelColourOf(const ImageView& image, int x, int y) {
+    const uint8_t* p = image.row(y);
+    if constexpr (F == PixelFormat::kGrey) {
+        return Rgb{p[x], p[x], p[x]};
+    } else if constexpr (F == PixelFormat::kRgb24) {
+        return Rgb{p[3 * x], p[3 * x + 1], p[3 * x + 2]};
+    } else if constexpr (F == PixelFormat::kBgr24) {
+        return Rgb{p[3 * x + 2], p[3 * x + 1], p[3 * x]};
+    } else if constexpr (F == PixelFormat::kYuyv) {
+        const uint8_t* pair = p + 4 * (x / 2);
+        return yuvToRgb(p[2 * x], pair[1], pair[3]);
+    } else if constexpr (F == PixelFormat::kUyvy) {
+        const uint8_t* pair = p + 4 * (x / 2);
+        return yuvToRgb(p[2 * x + 1], pair[0], pair[2]);
+    } else if constexpr (F == PixelFormat::kNv12) {
+        const uint8_t* uv = image.row1(y / 2) + 2 * (x / 2);
+        return yuvToRgb(p[x], uv[0], uv[1]);
+    } else {
+        const uint8_t* r0 = image.row(y & ~1) + (x & ~1);
+        const uint8_t* r1 = r0 + image.stride;
+        const uint8_t cell[4] = {r0[0], r0[1], r1[0], r1[1]};
+        constexpr int ri = bayerRedSite(F), bi = bayerBlueSite(F);
+        // The two greens are the cell's other two samples.
+        const int g = (cell[0] + cell[1] + cell[2] + cell[3] - cell[ri] - cell[bi] + 1) >> 1;
+        return Rgb{cell[ri], uint8_t(g), cell[bi]};
+    }
+}
+
+// Calls f(std::integral_constant<PixelFormat, F>) for the image's format.
+template <class Fn>
+decltype(auto) withFormat(PixelFormat f, Fn&& fn) {
+    using enum PixelFormat;
+    switch (f) {
+        case kGrey: return fn(std::integral_constant<PixelFormat, kGrey>{});
+        case kRgb24: return fn(std::integral_constant<PixelFormat, kRgb24>{});
+        case kBgr24: return fn(std::integral_constant<PixelFormat, kBgr24>{});
+        case kYuyv: return fn(std::integral_constant<PixelFormat, kYuyv>{});
+        case kUyvy: return fn(std::integral_constant<PixelFormat, kUyvy>{});
+        case kNv12: return fn(std::integral_constant<PixelFormat, kNv12>{});
+        case kBayerRggb: return fn(std::integral_constant<PixelFormat, kBayerRggb>{});
+        case kBayerBggr: return fn(std::integral_constant<PixelFormat, kBayerBggr>{});
+        case kBayerGrbg: return fn(std::integral_constant<PixelFormat, kBayerGrbg>{});
+        default: return fn(std::integral_constant<PixelFormat, kBayerGbrg>{});
+    }
+}
+
 // Colour at (x, y), which must lie inside the image (and hasColour()).
-Rgb pixelColour(const ImageView& image, int x, int y);
+inline Rgb pixelColour(const ImageView& image, int x, int y) {
+    return withFormat(image.format, [&](auto f) { return pixelColourOf<decltype(f)::value>(image, x, y); });
+}
 
 }  // namespace st

@@ -25,12 +25,11 @@ struct ColourSum {
     void add(Rgb p) { c[0] += p.r, c[1] += p.g, c[2] += p.b, ++n; }
 };
 
-constexpr int kSamples = 64;  // colour samples for each of C_in and C_out
+constexpr int kSamples = 16;  // colour samples for each of C_in and C_out
 
-}  // namespace
-
-bool refineCentroid(const ImageView& image, const ClassMask& mask, int cls, int dx, int dy,
-                    Blob& blob) {
+template <PixelFormat F>
+bool refine(const ImageView& image, const ClassMask& mask, int cls, int dx, int dy, Blob& blob) {
+    auto colour = [&](int x, int y) { return pixelColourOf<F>(image, x, y); };
     const Rect bounds{0, 0, mask.width(), mask.height()};
     const Rect box{blob.bbox.x - dx, blob.bbox.y - dy, blob.bbox.width, blob.bbox.height};
     const Rect ring = intersect(inflate(box, 1), bounds);
@@ -58,7 +57,7 @@ bool refineCentroid(const ImageView& image, const ClassMask& mask, int cls, int 
             bool interior = true;
             for (int j = -1; j <= 1 && interior; ++j)
                 for (int i = -1; i <= 1 && interior; ++i) interior = set(x + i, y + j);
-            if (interior && hasColour(image, x, y)) in.add(pixelColour(image, x, y));
+            if (interior && hasColour(image, x, y)) in.add(colour(x, y));
         }
     const Rect far = inflate(box, 2);
     const int perimeter = 2 * (far.width + far.height);
@@ -70,7 +69,7 @@ bool refineCentroid(const ImageView& image, const ClassMask& mask, int cls, int 
         else if (k < 2 * far.width + far.height) x = far.x, y = far.y + k - 2 * far.width;
         else x = far.right() - 1, y = far.y + k - 2 * far.width - far.height;
         if (bounds.contains(x, y) && !nearSet(x, y) && hasColour(image, x, y))
-            out.add(pixelColour(image, x, y));
+            out.add(colour(x, y));
     }
     if (in.n == 0 || out.n == 0) return false;
     int cout[3], axis[3];
@@ -108,7 +107,7 @@ bool refineCentroid(const ImageView& image, const ClassMask& mask, int cls, int 
                 band &= band - 1;
                 const int x = 64 * i + b;
                 if (!hasColour(image, x, y)) continue;
-                const Rgb c = pixelColour(image, x, y);
+                const Rgb c = colour(x, y);
                 const int64_t dot = int64_t(c.r - cout[0]) * axis[0] + int64_t(c.g - cout[1]) * axis[1] +
                                     int64_t(c.b - cout[2]) * axis[2];
                 const int64_t alpha = std::clamp<int64_t>(dot, 0, den);
@@ -123,6 +122,14 @@ bool refineCentroid(const ImageView& image, const ClassMask& mask, int cls, int 
     blob.cx = (sx0 * d + double(dwx)) / sw + dx;
     blob.cy = (sy0 * d + double(dwy)) / sw + dy;
     return true;
+}
+
+}  // namespace
+
+bool refineCentroid(const ImageView& image, const ClassMask& mask, int cls, int dx, int dy,
+                    Blob& blob) {
+    return withFormat(image.format,
+                      [&](auto f) { return refine<decltype(f)::value>(image, mask, cls, dx, dy, blob); });
 }
 
 }  // namespace st

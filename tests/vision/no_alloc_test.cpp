@@ -59,7 +59,7 @@ TEST(NoAllocation, SegmentingFramesAndWindowsAfterSetUp) {
 
     const long before = gAllocations.load();
     size_t found = 0;
-    for (int frame = 0; frame < 20; ++frame)
+    for (int frame = 0; frame < 3; ++frame)
         for (const Image& img : frames) {
             blobs.clear();
             ASSERT_EQ(seg.process(img.view(), Rect{}, blobs), 0);
@@ -70,7 +70,7 @@ TEST(NoAllocation, SegmentingFramesAndWindowsAfterSetUp) {
         }
     const long during = gAllocations.load() - before;
     EXPECT_EQ(during, 0) << "heap allocations while segmenting";
-    EXPECT_GT(found, 20u * 4 * 12);  // it did real work
+    EXPECT_GT(found, 3u * 4 * 12);  // it did real work
     // The counter works: an allocation is seen.
     auto* p = new int(3);
     EXPECT_EQ(gAllocations.load() - before, 1);

@@ -17,6 +17,7 @@
 
 #include "vision/classify_kernels.h"
 #include "vision/segmenter.h"
+#include "vision/subpixel.h"
 
 namespace st {
 namespace {
@@ -69,8 +70,11 @@ const Frames& frames() {
 
 const Rect kWindows[4] = {{100, 80, 64, 64}, {300, 200, 64, 64}, {480, 60, 64, 64}, {200, 380, 64, 64}};
 
-SegmenterConfig config(int classes, int w, int h) {
+SegmenterConfig config(int classes, int w, int h, bool subpixel) {
     SegmenterConfig c;
+    // The OpenCV pipeline's centroids are those of the binary mask: compare like with
+    // like, and time the sub-pixel refinement separately.
+    c.refineCentroids = subpixel;
     for (int k = 0; k < classes; ++k) c.classes.push_back({kClasses[k], {20, false}});
     c.maxWidth = w, c.maxHeight = h;
     c.openKernel = 3;
@@ -78,10 +82,10 @@ SegmenterConfig config(int classes, int w, int h) {
     return c;
 }
 
-void ours(benchmark::State& state, PixelFormat format, int classes, bool windows) {
+void ours(benchmark::State& state, PixelFormat format, int classes, bool windows, bool subpixel = false) {
     const Frames& f = frames();
     const ImageView frame = format == PixelFormat::kYuyv ? f.yuyv.view() : f.rgb24.view();
-    Segmenter seg(windows ? config(classes, 64, 64) : config(classes, kW, kH));
+    Segmenter seg(windows ? config(classes, 64, 64, subpixel) : config(classes, kW, kH, subpixel));
     BlobList blobs(1024);
     for (auto _ : state) {
         blobs.clear();
@@ -153,7 +157,11 @@ void stage(benchmark::State& state, int which) {
         switch (which) {
             case 0: benchmark::DoNotOptimize(c.classify(f.rgb24.view(), mask)); break;
             case 1: morphology(MorphOp::kOpen, 3, mask, opened, scratch); break;
-            default: labeler.label(opened, 0, Connectivity::k8, {20, false}, blobs); break;
+            case 2: labeler.label(opened, 0, Connectivity::k8, {20, false}, blobs); break;
+            default:
+                labeler.label(opened, 0, Connectivity::k8, {20, false}, blobs);
+                for (Blob& b : blobs.mutableBlobs()) refineCentroid(f.rgb24.view(), opened, 0, 0, 0, b);
+                break;
         }
         benchmark::ClobberMemory();
     }
@@ -162,6 +170,7 @@ void stage(benchmark::State& state, int which) {
 BENCHMARK_CAPTURE(stage, classify_rgb24_1class, 0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(stage, open3x3_1class, 1)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(stage, label_stats_1class, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(stage, label_stats_subpixel_1class, 3)->Unit(benchmark::kMicrosecond);
 
 #define ST_PAIR(name, fmt, yuyv, classes, windows)                                               \
     BENCHMARK_CAPTURE(ours, name, fmt, classes, windows)->Unit(benchmark::kMicrosecond);       \
@@ -175,6 +184,8 @@ ST_PAIR(rgb24_1class_4windows, PixelFormat::kRgb24, false, 1, true);
 ST_PAIR(rgb24_4class_4windows, PixelFormat::kRgb24, false, 4, true);
 ST_PAIR(yuyv_1class_4windows, PixelFormat::kYuyv, true, 1, true);
 ST_PAIR(yuyv_4class_4windows, PixelFormat::kYuyv, true, 4, true);
+BENCHMARK_CAPTURE(ours, rgb24_1class_frame_subpixel, PixelFormat::kRgb24, 1, false, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(ours, rgb24_1class_4windows_subpixel, PixelFormat::kRgb24, 1, true, true)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace st
