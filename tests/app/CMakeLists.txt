@@ -12,3 +12,16 @@ target_compile_definitions(app_daemon_test PRIVATE
   STEREOTRACKD_PATH="$<TARGET_FILE:stereotrackd>"
   STEREOTRACK_APP_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(app_daemon_test stereotrackd)
+
+st_add_test(app_cli_test SOURCES cli_test.cpp DEPS st::core LABELS integration TIMEOUT 120)
+target_compile_definitions(app_cli_test PRIVATE
+  STEREOTRACK_CLI_PATH="$<TARGET_FILE:stereotrack>"
+  STEREOTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(app_cli_test stereotrack)
+
+if(TARGET st::vision)
+  st_add_test(app_vision_processor_test SOURCES vision_processor_test.cpp DEPS st::app LABELS unit)
+  if(TARGET st::stereo)
+    target_compile_definitions(app_vision_processor_test PRIVATE STEREOTRACK_HAVE_STEREO)
+  endif()
+endif()

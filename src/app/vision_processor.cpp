@@ -1,0 +1,199 @@
+#include "app/vision_processor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include "app/test_pattern_source.h"
+#include "vision/segmenter.h"
+#include "vision/teach.h"
+#ifdef STEREOTRACK_HAVE_STEREO
+#include "stereo/calibration_file.h"
+#include "stereo/stereo_triangulator.h"
+#endif
+
+namespace st {
+namespace {
+
+ColourModel modelOf(const ColourTeach& c) {
+    switch (c.kind) {
+        case ColourTeach::Kind::kHsi: {
+            // config: degrees and 0..1; vision: OpenCV's HSV_FULL scale (hue 0..255)
+            HueWindow w;
+            w.hueLo = uint8_t(int(c.hue[0] * 256.0 / 360.0) & 255);
+            w.hueHi = uint8_t(int(c.hue[1] * 256.0 / 360.0) & 255);
+            w.satMin = uint8_t(std::max(1.0, c.saturation[0] * 255.0));
+            w.valMin = uint8_t(c.intensity[0] * 255.0);
+            w.valMax = uint8_t(c.intensity[1] * 255.0);
+            return w;
+        }
+        default: {
+            RgbDistance d;
+            d.centre = Rgb{uint8_t(c.rgb[0]), uint8_t(c.rgb[1]), uint8_t(c.rgb[2])};
+            d.radius = uint16_t(c.tolerance);
+            return d;
+        }
+    }
+}
+
+#ifdef STEREOTRACK_HAVE_STEREO
+// The ideal rig the test pattern renders (no file: the built-in demo sequence).
+StereoCalibration testPatternRig(int width, int height) {
+    StereoCalibration c;
+    for (CameraIntrinsics* k : {&c.rig.left, &c.rig.right}) {
+        k->fx = k->fy = width * TestPatternSource::kFocalFactor;
+        k->cx = width / 2.0;
+        k->cy = height / 2.0;
+        k->width = width;
+        k->height = height;
+    }
+    c.rig.leftToRight.T = {-TestPatternSource::kBaselineM, 0, 0};
+    c.source = "(built-in test-pattern rig)";
+    return c;
+}
+#endif
+
+class VisionProcessor : public PairProcessor {
+public:
+    explicit VisionProcessor(const Config& config) : config_(config) {
+        width_ = std::max(config.cameras[0].width, config.cameras[1].width);
+        height_ = std::max(config.cameras[0].height, config.cameras[1].height);
+        for (size_t i = 0; i < config.targets.size(); ++i) {
+            TargetPose p;
+            p.id = uint8_t(i);
+            strncpy(p.name.data(), config.targets[i].name.c_str(), p.name.size() - 1);
+            poses_.push_back(p);
+        }
+#ifdef STEREOTRACK_HAVE_STEREO
+        CalibrationLoadOptions load;
+        load.imageWidth = config.cameras[0].width;
+        load.imageHeight = config.cameras[0].height;
+        triangulator_ = std::make_unique<StereoTriangulator>(
+            config.calibrationFile.empty() ? testPatternRig(load.imageWidth, load.imageHeight)
+                                           : loadStereoCalibration(config.calibrationFile, load));
+        left_.reserve(config.targets.size());
+        right_.reserve(config.targets.size());
+        stereo_.resize(config.targets.size() * 2);
+#endif
+        bool needsClick = false;
+        for (const auto& t : config.targets) needsClick |= t.colour.kind == ColourTeach::Kind::kClick;
+        if (!needsClick) build(nullptr);
+    }
+
+    void process(const Frame& left, const Frame& right, PoseBatch& out) override {
+        // Click-taught colours need the first left frame: taught once, here.
+        if (groups_.empty()) build(&left.image);
+        out.count = int(poses_.size());
+        for (size_t i = 0; i < poses_.size(); ++i) {
+            TargetPose& p = out.targets[i];
+            p = poses_[i];
+            p.seenLeft = p.seenRight = false;
+        }
+        for (int side = 0; side < 2; ++side) {
+            const ImageView& image = side == 0 ? left.image : right.image;
+            for (auto& g : groups_) {
+                blobs_.clear();
+                if (g.segmenter[size_t(side)]->process(image, Rect{}, blobs_) != 0) continue;
+                for (const Blob& b : blobs_) {
+                    TargetPose& p = out.targets[size_t(g.firstTarget + b.cls)];
+                    (side == 0 ? p.seenLeft : p.seenRight) = true;
+                    (side == 0 ? p.left : p.right) = {float(b.cx), float(b.cy)};
+                }
+            }
+        }
+        for (int i = 0; i < out.count; ++i) {
+            TargetPose& p = out.targets[size_t(i)];
+            const int seen = int(p.seenLeft) + int(p.seenRight);
+            p.state = seen == 2 ? PoseState::kTracked : seen == 1 ? PoseState::kAcquiring : PoseState::kLost;
+            p.confidence = float(seen) / 2.0f;
+            p.hasPosition = false;
+        }
+        triangulate(out);
+    }
+
+private:
+    // The stereo stage: rectify both centroids of each target, gate on the epipolar
+    // line and depth range, triangulate (metres, left camera frame).
+    void triangulate(PoseBatch& out) {
+#ifdef STEREOTRACK_HAVE_STEREO
+        left_.clear();
+        right_.clear();
+        for (int i = 0; i < out.count; ++i) {
+            const TargetPose& p = out.targets[size_t(i)];
+            if (p.seenLeft) left_.push_back({uint32_t(i), {p.left[0], p.left[1]}, 0.1});
+            if (p.seenRight) right_.push_back({uint32_t(i), {p.right[0], p.right[1]}, 0.1});
+        }
+        const size_t n = triangulator_->process(left_, right_, stereo_);
+        for (size_t k = 0; k < n; ++k) {
+            const StereoTarget& s = stereo_[k];
+            if (s.status != MatchStatus::kOk || s.id >= uint32_t(out.count)) continue;
+            TargetPose& p = out.targets[s.id];
+            p.hasPosition = true;
+            p.position = {float(s.position[0]), float(s.position[1]), float(s.position[2])};
+            p.uncertainty = float(std::sqrt(std::max(0.0, s.covariance[8])));
+        }
+        for (int i = 0; i < out.count; ++i) {
+            TargetPose& p = out.targets[size_t(i)];
+            // seen in both images but refused by the epipolar/depth gate: not a fix
+            if (p.state == PoseState::kTracked && !p.hasPosition) p.confidence = 0.5f;
+        }
+#else
+        (void)out;
+#endif
+    }
+
+    struct Group {
+        int firstTarget = 0;
+        std::array<std::unique_ptr<Segmenter>, 2> segmenter;
+    };
+
+    void build(const ImageView* firstLeft) {
+        for (size_t first = 0; first < config_.targets.size(); first += kMaxClasses) {
+            SegmenterConfig sc;
+            sc.maxWidth = width_;
+            sc.maxHeight = height_;
+            for (size_t i = first; i < std::min(config_.targets.size(), first + kMaxClasses); ++i) {
+                const TargetConfig& t = config_.targets[i];
+                ColourClass cls;
+                if (t.colour.kind == ColourTeach::Kind::kClick && firstLeft)
+                    cls.model = teachFromClick(*firstLeft, t.colour.click[0], t.colour.click[1]).model;
+                else
+                    cls.model = modelOf(t.colour);
+                cls.filter.minArea = t.minArea;
+                cls.filter.largestOnly = true;
+                sc.classes.push_back(cls);
+            }
+            Group g;
+            g.firstTarget = int(first);
+            for (auto& s : g.segmenter) s = std::make_unique<Segmenter>(sc);
+            groups_.push_back(std::move(g));
+        }
+    }
+
+    Config config_;
+    int width_ = 0, height_ = 0;
+    std::vector<TargetPose> poses_;
+    std::vector<Group> groups_;
+    BlobList blobs_{256};
+#ifdef STEREOTRACK_HAVE_STEREO
+    std::unique_ptr<StereoTriangulator> triangulator_;
+    std::vector<TargetObservation> left_, right_;
+    std::vector<StereoTarget> stereo_;
+#endif
+};
+
+}  // namespace
+
+std::unique_ptr<PairProcessor> makeVisionProcessor(const Config& config, std::string& error) {
+    try {
+        return std::make_unique<VisionProcessor>(config);
+    } catch (const std::exception& e) {
+        error = config.file + ": target: " + e.what();
+        return nullptr;
+    }
+}
+
+}  // namespace st
