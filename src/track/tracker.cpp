@@ -1,0 +1,582 @@
+#include "track/tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <cstdio>
+#include <cstdlib>
+
+#include "track/association.h"
+#include "track/motion_model.h"
+#include "track/overlap.h"
+
+namespace st::track {
+namespace {
+
+struct TargetTrack {
+    TargetSpec spec;
+    bool initialised = false;
+    TargetState state = TargetState::kLost;
+    Point2 pos, predicted, velocity;
+    MotionHistory history;
+    double area = 0, radius = 0;
+    Rect window;
+    OutlineTemplate outline;
+    int unseen = 0;
+    float confidence = 0;
+    bool merged = false;
+    bool sizeKnown = false;  // false after a click: the first blob sets the size
+    // Stacked inside one blob with another target (paper 1 §4.4).
+    bool collapsed = false;
+    Point2 collapsedAt, expectedDirection;
+};
+
+double radiusOf(double area) { return std::sqrt(std::max(area, 1.0) / M_PI); }
+
+}  // namespace
+
+struct Tracker::Impl {
+    explicit Impl(TrackerConfig c)
+        : config(std::move(c)),
+          segmenter(config.segmenter),
+          mask(config.width, config.height),
+          previous(config.width, config.height) {}
+
+    TrackerConfig config;
+    Segmenter segmenter;
+    FrameMask mask, previous;  // this and the last frame's windows (three-centroid)
+    std::vector<Rect> maskWindows, previousWindows;
+    std::vector<TargetTrack> targets;
+    std::vector<Observation> observations;
+    std::vector<Rect> windows;
+    BlobList blobs{512};
+    std::vector<EdgePoint> edges, scratch;
+    std::vector<std::vector<EdgePoint>> ownEdges;
+    std::vector<AssociationTarget> assoc;
+    AssociationResult assignment;
+    Associator associator;
+    std::vector<int> members;
+    std::vector<uint8_t> claimed;
+    TrackerStats stats;
+    MotionParams motion;
+    int64_t frameIndex = 0, lastFullScan = -1000000;
+    bool reinitialise = true;
+
+    int64_t maxWindowArea() const {
+        return int64_t(config.maxWindowFraction * double(config.width) * double(config.height));
+    }
+    Rect frameRect() const { return {0, 0, config.width, config.height}; }
+
+    void predict(TargetTrack& t) {
+        // Eq. 3 (k-frame average) while the last positions were not measured alone:
+        // estimates inside a merge are too noisy for eq. 2's difference of differences.
+        const bool averaged = t.collapsed || t.state == TargetState::kPredicted || t.merged;
+        t.velocity = averaged ? predictVelocityAveraged(t.history, motion) : predictVelocity(t.history, motion);
+        if (t.unseen > 0) {
+            // Unseen: keep the last known motion, fading, so the window does not run off.
+            const double fade = std::pow(0.85, t.unseen);
+            t.velocity = {t.velocity.x * fade, t.velocity.y * fade};
+        }
+        t.predicted = {t.pos.x + t.velocity.x, t.pos.y + t.velocity.y};
+        if (t.collapsed) {
+            // Nudged towards the side the cross/oppose rule expects, so that the two
+            // ends of a separating blob are told apart.
+            t.predicted.x += t.expectedDirection.x * 0.3 * t.radius;
+            t.predicted.y += t.expectedDirection.y * 0.3 * t.radius;
+        }
+        // Search window: from the current position, the motion either way (a reversal
+        // lands up to one frame's motion behind) plus the blob and a margin (§4.2, §6.1).
+        const double grow = t.unseen * (2.0 + 0.25 * t.radius);
+        double hx = std::abs(t.velocity.x) + 1.5 * t.radius + config.windowMargin + grow;
+        double hy = std::abs(t.velocity.y) + 1.5 * t.radius + config.windowMargin + grow;
+        const double limit = double(maxWindowArea());
+        if (4 * hx * hy > limit) {
+            const double s = std::sqrt(limit / (4 * hx * hy));
+            hx *= s;
+            hy *= s;
+        }
+        const double cx = 0.5 * (t.pos.x + t.predicted.x), cy = 0.5 * (t.pos.y + t.predicted.y);
+        t.window = intersect(Rect{int(std::floor(cx - hx)), int(std::floor(cy - hy)), int(2 * hx) + 1,
+                                  int(2 * hy) + 1},
+                             frameRect());
+    }
+
+    // Unites overlapping windows so that every pixel is segmented once.
+    void mergeWindows() {
+        bool changed = true;
+        while (changed) {
+            changed = false;
+            for (size_t i = 0; i < windows.size() && !changed; ++i)
+                for (size_t k = i + 1; k < windows.size(); ++k)
+                    if (!intersect(inflate(windows[i], 1), windows[k]).empty()) {
+                        windows[i] = unite(windows[i], windows[k]);
+                        windows.erase(windows.begin() + ptrdiff_t(k));
+                        changed = true;
+                        break;
+                    }
+        }
+    }
+
+    // `again`: the same frame once more (grown windows), the previous frame stays.
+    void segment(const ImageView& frame, bool again = false) {
+        if (!again) {
+            std::swap(mask, previous);
+            std::swap(maskWindows, previousWindows);
+        }
+        for (const Rect& w : maskWindows) mask.clear(w);
+        maskWindows.clear();
+        blobs.clear();
+        for (size_t w = 0; w < windows.size(); ++w) {
+            if (segmenter.process(frame, windows[w], blobs, int(w)) != 0) continue;
+            mask.add(segmenter.mask(), segmenter.lastWindow());
+            maskWindows.push_back(segmenter.lastWindow());
+            stats.windowPixels += uint64_t(segmenter.lastWindow().area());
+        }
+    }
+
+    // A blob cut by a window edge (not the frame's) has a wrong centroid: grow the
+    // windows of the targets near it (within the area limit) and segment again.
+    bool growWindowsForCutBlobs() {
+        bool grown = false;
+        for (const Blob& b : blobs) {
+            const Rect& w = windows[size_t(b.window)];
+            const Rect f = frameRect();
+            const bool cut = (b.bbox.x == w.x && w.x > f.x) || (b.bbox.y == w.y && w.y > f.y) ||
+                             (b.bbox.right() == w.right() && w.right() < f.right()) ||
+                             (b.bbox.bottom() == w.bottom() && w.bottom() < f.bottom());
+            if (!cut) continue;
+            for (TargetTrack& t : targets) {
+                if (t.window.empty() || intersect(t.window, b.bbox).empty()) continue;
+                const Rect g = intersect(unite(t.window, inflate(b.bbox, 3)), f);
+                if (g.area() <= maxWindowArea() && !(g == t.window)) {
+                    t.window = g;
+                    grown = true;
+                }
+            }
+        }
+        return grown;
+    }
+
+    void buildWindows(bool fullFrame) {
+        windows.clear();
+        if (fullFrame) {
+            windows.push_back(frameRect());
+            return;
+        }
+        for (const TargetTrack& t : targets)
+            if (t.initialised && t.state != TargetState::kLost && !t.window.empty()) windows.push_back(t.window);
+        mergeWindows();
+    }
+
+    void update(const ImageView& frame);
+    void measure();
+    void measureGroup(int blobIndex);
+    void reacquire(bool fullFrame);
+    bool tpose(const ImageView& frame);
+    void accept(TargetTrack& t, Point2 p, float confidence, bool merged);
+    void unseen(TargetTrack& t);
+    void resetTarget(TargetTrack& t, Point2 p, double area);
+};
+
+void Tracker::Impl::resetTarget(TargetTrack& t, Point2 p, double area) {
+    t.initialised = true;
+    t.state = TargetState::kTracked;
+    t.pos = t.predicted = p;
+    t.velocity = {};
+    t.history.clear();
+    t.history.push(p);
+    t.area = area;
+    t.sizeKnown = area > 0;
+    t.radius = radiusOf(area);
+    t.unseen = 0;
+    t.confidence = 1;
+    t.collapsed = false;
+    t.outline.clear();
+}
+
+void Tracker::Impl::accept(TargetTrack& t, Point2 p, float confidence, bool merged) {
+    t.pos = p;
+    t.history.push(p);
+    t.state = TargetState::kTracked;
+    t.unseen = 0;
+    t.confidence = confidence;
+    t.merged = merged;
+}
+
+void Tracker::Impl::unseen(TargetTrack& t) {
+    ++t.unseen;
+    t.merged = false;
+    if (t.unseen > config.maxPredictedFrames) {
+        t.state = TargetState::kLost;
+        t.confidence = 0;
+        t.collapsed = false;
+        return;
+    }
+    t.pos = t.predicted;
+    t.history.push(t.pos);
+    t.state = TargetState::kPredicted;
+    t.confidence = float(0.3 * std::pow(0.9, t.unseen));
+}
+
+void Tracker::Impl::measureGroup(int j) {
+    const Blob& b = blobs[size_t(j)];
+    if (members.size() == 1) {
+        TargetTrack& t = targets[size_t(members[0])];
+        const double ratio = double(b.area) / std::max(t.area, 1.0);
+        const bool sized = ratio <= config.mergeAreaRatio && ratio >= 1.0 / config.mergeAreaRatio;
+        if (!t.sizeKnown) t.area = double(b.area);
+        if (sized || !t.outline.valid() || !t.sizeKnown) {
+            t.sizeKnown = true;
+            Point2 p{b.cx, b.cy};
+            if (config.threeCentroid) p = threeCentroid(previous, mask, b.cls, b.bbox);
+            accept(t, p, 1.0f, false);
+            t.area += 0.3 * (double(b.area) - t.area);
+            t.radius = radiusOf(t.area);
+            t.outline.build(mask, b.cls, b.bbox, {b.cx, b.cy}, scratch);
+            if (t.collapsed) ++stats.splits;
+            t.collapsed = false;
+            return;
+        }
+    }
+    // Merged (several targets, or one with a distractor / partly hidden): find each by
+    // its outline; boundary elimination gives every edge pixel to one target first.
+    stats.merges += members.size();
+    edges.clear();
+    collectEdges(mask, b.cls, inflate(b.bbox, 1), edges);
+    ownEdges.resize(std::max(ownEdges.size(), members.size()));
+    std::array<OutlineMatch, Associator::kMaxClusterTargets> match{};
+    const size_t n = std::min(members.size(), match.size());
+    auto rangeOf = [](const TargetTrack& t) {
+        return std::clamp(int(4 + 0.5 * std::hypot(t.velocity.x, t.velocity.y)), 4, 12);
+    };
+    for (size_t a = 0; a < n; ++a) {
+        const TargetTrack& t = targets[size_t(members[a])];
+        match[a] = matchOutline(t.outline, edges, t.predicted, rangeOf(t));
+    }
+    // Boundary elimination by explaining away (Fig. 12, 13): the target whose outline
+    // the edges support best takes the edge pixels it explains; the others are found
+    // again among the edges left, so no edge pixel counts for two targets and a
+    // target hidden behind the others, having no edges of its own, is not "found" on
+    // theirs. The front target (whole outline visible) goes first.
+    std::array<double, Associator::kMaxClusterTargets> own{};
+    std::array<uint8_t, Associator::kMaxClusterTargets> done{};
+    for (size_t a = 0; a < n; ++a) own[a] = match[a].support;
+    if (n > 1) {
+        ownEdges[0].assign(edges.begin(), edges.end());
+        std::vector<EdgePoint>& remaining = ownEdges[0];
+        for (size_t round = 0; round < n; ++round) {
+            int pick = -1;
+            for (size_t a = 0; a < n; ++a) {
+                if (done[a] || !targets[size_t(members[a])].outline.valid()) continue;
+                if (round > 0)
+                    match[a] = matchOutline(targets[size_t(members[a])].outline, remaining,
+                                            targets[size_t(members[a])].predicted, rangeOf(targets[size_t(members[a])]));
+                own[a] = match[a].support;
+                if (pick < 0 || own[a] > own[size_t(pick)]) pick = int(a);
+            }
+            if (pick < 0 || own[size_t(pick)] < config.minOwnSupport) break;
+            done[size_t(pick)] = 1;
+            const OutlineTemplate& o = targets[size_t(members[size_t(pick)])].outline;
+            const int dx = int(std::lround(match[size_t(pick)].centre.x - o.centre().x));
+            const int dy = int(std::lround(match[size_t(pick)].centre.y - o.centre().y));
+            std::erase_if(remaining, [&](const EdgePoint& e) { return o.distance(e.x, e.y, dx, dy) <= 1.5f; });
+        }
+        for (size_t a = 0; a < n; ++a)
+            if (!done[a]) own[a] = 0;
+    }
+    const bool anyOutline = std::any_of(members.begin(), members.end(),
+                                        [&](int m) { return targets[size_t(m)].outline.valid(); });
+    if (!anyOutline && n == 2) {
+        // No outline yet (initialised merged): the paper's 1/4 - 3/4 split, ordered as
+        // the predictions are along the blob's longer side.
+        const auto q = quarterSplit(b.bbox);
+        TargetTrack& t0 = targets[size_t(members[0])];
+        TargetTrack& t1 = targets[size_t(members[1])];
+        const bool wide = b.bbox.width >= b.bbox.height;
+        const bool firstIsLow = wide ? t0.predicted.x <= t1.predicted.x : t0.predicted.y <= t1.predicted.y;
+        accept(t0, q[firstIsLow ? 0 : 1], 0.5f, true);
+        accept(t1, q[firstIsLow ? 1 : 0], 0.5f, true);
+        return;
+    }
+    if (getenv("TRACK_DEBUG"))
+        for (size_t a = 0; a < n; ++a) {
+            const TargetTrack& t = targets[size_t(members[a])];
+            fprintf(stderr, "  frame %lld blob %d area %lld: %s pred %.1f %.1f match %.1f %.1f support %.2f own %.2f cost %.0f edges %zu own %zu tmplEdges %d\n",
+                    (long long)frameIndex, j, (long long)b.area, t.spec.name.c_str(), t.predicted.x, t.predicted.y, match[a].centre.x,
+                    match[a].centre.y, match[a].support, own[a], match[a].cost, edges.size(), n > 1 ? ownEdges[a].size() : 0, t.outline.edgeCount());
+        }
+    for (size_t a = 0; a < n; ++a) {
+        TargetTrack& t = targets[size_t(members[a])];
+        if (t.outline.valid() && own[a] >= config.minOwnSupport) {
+            accept(t, match[a].centre, float(0.4 + 0.5 * match[a].support), true);
+        } else if (!t.outline.valid()) {
+            const RegionCentroid c = centroidNear(mask, b.cls, b.bbox, t.predicted, 0.5 * t.radius + 1);
+            accept(t, c.area ? c.centre : t.predicted, 0.4f, true);
+        } else {
+            // Hidden behind / inside the others: carried by the prediction, kept in the blob.
+            const double x = std::clamp(t.predicted.x, double(b.bbox.x), double(b.bbox.right() - 1));
+            const double y = std::clamp(t.predicted.y, double(b.bbox.y), double(b.bbox.bottom() - 1));
+            t.pos = {x, y};
+            t.history.push(t.pos);
+            t.state = TargetState::kPredicted;
+            t.confidence = 0.3f;
+            t.merged = true;
+            t.unseen = 0;
+        }
+    }
+    // Targets that now appear at one coordinate: remember how each came in (eq. 3).
+    for (size_t a = 0; a < n; ++a)
+        for (size_t c = a + 1; c < n; ++c) {
+            TargetTrack& s = targets[size_t(members[a])];
+            TargetTrack& u = targets[size_t(members[c])];
+            const double d = std::hypot(s.pos.x - u.pos.x, s.pos.y - u.pos.y);
+            if (d >= 0.5 * std::min(s.radius, u.radius)) continue;
+            for (TargetTrack* t : {&s, &u}) {
+                if (t->collapsed) continue;
+                // The history before this frame's (collapsed) estimate.
+                MotionHistory before = t->history;
+                MotionHistory trimmed;
+                for (int k = std::min(before.size(), MotionHistory::kCapacity) - 1; k >= 1; --k)
+                    trimmed.push(before.at(k));
+                const Point2 avg = averageVelocity(trimmed, config.averageFrames);
+                const double speed = std::hypot(avg.x, avg.y);
+                const Encounter e = classifyEncounter(trimmed, config.averageFrames);
+                const double sign = e == Encounter::kCross ? 1.0 : -1.0;
+                t->collapsed = true;
+                t->collapsedAt = t->pos;
+                t->expectedDirection =
+                    speed > 1e-6 ? Point2{sign * avg.x / speed, sign * avg.y / speed} : Point2{};
+            }
+        }
+}
+
+void Tracker::Impl::measure() {
+    assoc.clear();
+    for (const TargetTrack& t : targets) {
+        AssociationTarget a;
+        a.cls = t.spec.colourClass;
+        a.predicted = t.predicted;
+        a.radius = std::max(t.radius, 2.0);
+        a.area = std::max(t.area, 4.0);
+        a.gate = (t.initialised && t.state != TargetState::kLost)
+                     ? std::hypot(t.velocity.x, t.velocity.y) + 1.5 * a.radius + config.windowMargin +
+                           t.unseen * (2.0 + 0.25 * t.radius)
+                     : -1;  // not tracked: reacquire() decides
+        a.collapsed = t.collapsed;
+        a.collapsedAt = t.collapsedAt;
+        a.expectedDirection = t.expectedDirection;
+        assoc.push_back(a);
+    }
+    associator.assign(assoc, blobs.blobs(), assignment);
+    claimed.assign(blobs.size(), 0);
+    for (size_t i = 0; i < targets.size(); ++i)
+        if (assignment.blobOf[i] >= 0) claimed[size_t(assignment.blobOf[i])] = 1;
+    for (size_t j = 0; j < blobs.size(); ++j) {
+        if (!claimed[j]) continue;
+        members.clear();
+        for (size_t i = 0; i < targets.size(); ++i)
+            if (assignment.blobOf[i] == int(j)) members.push_back(int(i));
+        measureGroup(int(j));
+    }
+    for (size_t i = 0; i < targets.size(); ++i) {
+        TargetTrack& t = targets[i];
+        if (t.initialised && t.state != TargetState::kLost && assignment.blobOf[i] < 0) unseen(t);
+    }
+}
+
+void Tracker::Impl::reacquire(bool fullFrame) {
+    if (!fullFrame) return;
+    // Lost or never-initialised targets take the unclaimed blob of their class nearest
+    // their last position (largest first when there is none), of a plausible size.
+    for (TargetTrack& t : targets) {
+        if (t.initialised && t.state != TargetState::kLost) continue;
+        int best = -1;
+        double bestScore = 1e300;
+        for (size_t j = 0; j < blobs.size(); ++j) {
+            const Blob& b = blobs[j];
+            if (claimed[j] || b.cls != t.spec.colourClass) continue;
+            if (t.initialised) {
+                const double ratio = double(b.area) / std::max(t.area, 1.0);
+                if (ratio < 0.4 || ratio > 2.5) continue;
+            }
+            const double score = t.initialised ? std::hypot(b.cx - t.pos.x, b.cy - t.pos.y) : -double(b.area);
+            if (score < bestScore) {
+                bestScore = score;
+                best = int(j);
+            }
+        }
+        if (best < 0) continue;
+        claimed[size_t(best)] = 1;
+        const Blob& b = blobs[size_t(best)];
+        resetTarget(t, {b.cx, b.cy}, double(b.area));
+        t.outline.build(mask, b.cls, b.bbox, {b.cx, b.cy}, scratch);
+    }
+}
+
+void Tracker::Impl::update(const ImageView& frame) {
+    ++stats.frames;
+    if (reinitialise) {
+        reinitialise = false;
+        for (TargetTrack& t : targets) {
+            t.initialised = false;
+            t.state = TargetState::kLost;
+        }
+        bool allParts = !targets.empty();
+        for (TargetTrack& t : targets) allParts &= t.spec.part != BodyPart::kNone;
+        if (allParts) tpose(frame);
+        for (TargetTrack& t : targets)
+            if (!t.initialised && t.spec.taught) {
+                resetTarget(t, *t.spec.taught, 0);
+                t.state = TargetState::kPredicted;  // measured below, where it was clicked
+                t.radius = 8;
+                t.area = M_PI * 64;
+                t.sizeKnown = false;
+            }
+    }
+    for (TargetTrack& t : targets)
+        if (t.initialised && t.state != TargetState::kLost) predict(t);
+    bool needScan = false;
+    for (const TargetTrack& t : targets) needScan |= !t.initialised || t.state == TargetState::kLost;
+    const bool fullFrame = needScan && frameIndex - lastFullScan >= config.reacquireEvery;
+    if (fullFrame) {
+        lastFullScan = frameIndex;
+        ++stats.fullFrameScans;
+    }
+    buildWindows(fullFrame);
+    segment(frame);
+    if (!fullFrame && growWindowsForCutBlobs()) {
+        buildWindows(false);
+        segment(frame, true);
+    }
+    measure();
+    reacquire(fullFrame);
+    observations.clear();
+    for (size_t i = 0; i < targets.size(); ++i) {
+        const TargetTrack& t = targets[i];
+        Observation o;
+        o.id = int(i);
+        o.position = t.pos;
+        o.state = t.initialised ? t.state : TargetState::kLost;
+        o.confidence = t.initialised ? t.confidence : 0;
+        o.merged = t.merged;
+        o.area = int64_t(std::lround(t.area));
+        o.window = fullFrame ? Rect{} : t.window;
+        observations.push_back(o);
+    }
+    ++frameIndex;
+}
+
+bool Tracker::Impl::tpose(const ImageView& frame) {
+    windows.assign(1, frameRect());
+    segment(frame);
+    // Per colour class: the targets with body parts and as many of the largest blobs.
+    std::vector<int> chosen;
+    std::vector<std::pair<int, int>> labels;  // (target, blob)
+    for (int cls = 0; cls < int(config.segmenter.classes.size()); ++cls) {
+        std::vector<int> parts;
+        for (size_t i = 0; i < targets.size(); ++i)
+            if (targets[i].spec.colourClass == cls) parts.push_back(int(i));
+        if (parts.empty()) continue;
+        chosen.clear();
+        for (size_t j = 0; j < blobs.size(); ++j)
+            if (blobs[j].cls == cls) chosen.push_back(int(j));
+        if (chosen.size() < parts.size()) return false;
+        std::sort(chosen.begin(), chosen.end(), [&](int a, int b) { return blobs[size_t(a)].area > blobs[size_t(b)].area; });
+        chosen.resize(parts.size());
+        // Top to bottom: head first, feet last, hands between; left/right by x.
+        std::sort(chosen.begin(), chosen.end(), [&](int a, int b) { return blobs[size_t(a)].cy < blobs[size_t(b)].cy; });
+        auto take = [&](BodyPart part) {
+            for (int i : parts)
+                if (targets[size_t(i)].spec.part == part) return i;
+            return -1;
+        };
+        size_t lo = 0, hi = chosen.size();
+        if (int h = take(BodyPart::kHead); h >= 0) labels.push_back({h, chosen[lo++]});
+        const int lf = take(BodyPart::kLeftFoot), rf = take(BodyPart::kRightFoot);
+        if (lf >= 0 && rf >= 0 && hi - lo >= 2) {
+            const int a = chosen[hi - 2], b = chosen[hi - 1];
+            const bool aLeft = blobs[size_t(a)].cx < blobs[size_t(b)].cx;
+            labels.push_back({lf, aLeft ? a : b});
+            labels.push_back({rf, aLeft ? b : a});
+            hi -= 2;
+        }
+        const int lh = take(BodyPart::kLeftHand), rh = take(BodyPart::kRightHand);
+        if (lh >= 0 && rh >= 0 && hi - lo >= 2) {
+            const int a = chosen[lo], b = chosen[lo + 1];
+            const bool aLeft = blobs[size_t(a)].cx < blobs[size_t(b)].cx;
+            labels.push_back({lh, aLeft ? a : b});
+            labels.push_back({rh, aLeft ? b : a});
+            // A T-pose has the head between the hands, above them.
+            if (int h = take(BodyPart::kHead); h >= 0) {
+                const Blob& head = blobs[size_t(chosen[0])];
+                const double l = blobs[size_t(aLeft ? a : b)].cx, r = blobs[size_t(aLeft ? b : a)].cx;
+                if (!(head.cx > l && head.cx < r)) return false;
+            }
+        }
+    }
+    if (labels.size() != targets.size()) return false;
+    for (auto [i, j] : labels) {
+        const Blob& b = blobs[size_t(j)];
+        resetTarget(targets[size_t(i)], {b.cx, b.cy}, double(b.area));
+        targets[size_t(i)].outline.build(mask, b.cls, b.bbox, {b.cx, b.cy}, scratch);
+    }
+    return true;
+}
+
+Tracker::Tracker(TrackerConfig config) {
+    if (config.width <= 0 || config.height <= 0)
+        throw std::invalid_argument("tracker: width and height must be positive");
+    if (config.segmenter.maxWidth < config.width || config.segmenter.maxHeight < config.height)
+        throw std::invalid_argument("tracker: segmenter.maxWidth/maxHeight must cover the frame");
+    if (config.averageFrames < 1 || config.averageFrames >= MotionHistory::kCapacity)
+        throw std::invalid_argument("tracker: averageFrames must be 1..15");
+    if (config.maxWindowFraction <= 0 || config.maxWindowFraction > 1)
+        throw std::invalid_argument("tracker: maxWindowFraction must be in (0, 1]");
+    if (config.reacquireEvery < 1) throw std::invalid_argument("tracker: reacquireEvery must be >= 1");
+    for (size_t i = 0; i < config.targets.size(); ++i) {
+        const int c = config.targets[i].colourClass;
+        if (c < 0 || c >= int(config.segmenter.classes.size()))
+            throw std::invalid_argument("tracker: targets[" + std::to_string(i) + "] (" +
+                                        config.targets[i].name + "): colourClass " + std::to_string(c) +
+                                        " is not one of the " +
+                                        std::to_string(config.segmenter.classes.size()) + " classes");
+    }
+    impl_ = std::make_unique<Impl>(std::move(config));
+    impl_->motion.acceleration = impl_->config.acceleration;
+    impl_->motion.averageFrames = impl_->config.averageFrames;
+    for (const TargetSpec& s : impl_->config.targets) {
+        TargetTrack t;
+        t.spec = s;
+        impl_->targets.push_back(std::move(t));
+    }
+    impl_->observations.reserve(impl_->targets.size());
+    impl_->windows.reserve(impl_->targets.size() + 1);
+}
+
+Tracker::~Tracker() = default;
+
+std::span<const Observation> Tracker::update(const ImageView& frame) {
+    impl_->update(frame);
+    return impl_->observations;
+}
+
+bool Tracker::initialiseFromTPose(const ImageView& frame) {
+    impl_->reinitialise = false;
+    return impl_->tpose(frame);
+}
+
+void Tracker::initialiseAt(int id, Point2 position) {
+    if (id < 0 || id >= int(impl_->targets.size())) throw std::out_of_range("tracker: no target " + std::to_string(id));
+    impl_->reinitialise = false;
+    TargetTrack& t = impl_->targets[size_t(id)];
+    impl_->resetTarget(t, position, M_PI * 64);
+    t.sizeKnown = false;
+    t.state = TargetState::kPredicted;  // measured at the next update
+}
+
+void Tracker::requestReinitialisation() { impl_->reinitialise = true; }
+const TrackerConfig& Tracker::config() const { return impl_->config; }
+const TrackerStats& Tracker::stats() const { return impl_->stats; }
+std::span<const Rect> Tracker::windows() const { return impl_->windows; }
+
+}  // namespace st::track

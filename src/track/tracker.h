@@ -1,0 +1,117 @@
+#pragma once
+// The tracker's public interface (paper 1 §4): one Tracker per camera, called once per
+// frame. It segments only small search windows around the predicted targets (whole
+// frames only to re-acquire a lost target, at a bounded rate) and returns one labelled
+// observation per configured target, keeping identities through crossings and overlaps
+// of same-coloured targets. See docs/TRACKING.md.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/image.h"
+#include "core/rect.h"
+#include "vision/segmenter.h"
+
+namespace st::track {
+
+enum class TargetState : uint8_t {
+    kTracked,    // measured in this frame (alone or inside a merged blob)
+    kPredicted,  // not measurable (occluded, merged without evidence): predicted position
+    kLost,       // not seen for too long; searched for in whole frames
+};
+
+struct Point2 {
+    double x = 0, y = 0;
+};
+
+// What a T-pose labels automatically (paper 1 Fig. 8a): by position in the image.
+enum class BodyPart : uint8_t { kNone, kHead, kLeftHand, kRightHand, kLeftFoot, kRightFoot };
+
+struct TargetSpec {
+    std::string name;
+    int colourClass = 0;                // index into TrackerConfig::segmenter.classes
+    BodyPart part = BodyPart::kNone;    // for initialiseFromTPose()
+    std::optional<Point2> taught;       // a click position: initialised there
+};
+
+struct TrackerConfig {
+    SegmenterConfig segmenter;   // colour classes; maxWidth/maxHeight = the frame size
+    std::vector<TargetSpec> targets;
+    int width = 640, height = 480;
+    // Paper 1 eqs. 2, 3: v(t+1) = v(t) + a (v(t) - v(t-1)); a is halved while the target
+    // decelerates and set to 0 on an axis whose motion reverses; k frames of average.
+    double acceleration = 0.5;
+    int averageFrames = 4;                 // k
+    double maxWindowFraction = 1.0 / 16;   // search window area <= this x frame area
+    int windowMargin = 6;                  // pixels around blob + motion
+    int maxPredictedFrames = 12;           // unseen this long -> lost
+    int reacquireEvery = 2;                // full-frame scans while lost: 1 per N frames
+    // Merge detection: a blob whose area exceeds this multiple of the target's expected
+    // area holds more than the target (another target or a same-coloured distractor).
+    double mergeAreaRatio = 1.3;
+    // Inside a merged blob a target counts as measured when at least this fraction of
+    // its outline is matched by edge pixels no other target there explains.
+    double minOwnSupport = 0.2;
+    // The three-centroid average (paper 1 §4) as the isolated target's value instead of
+    // the blob's centroid. It leads a moving target by about pi r / 12 (docs/TRACKING.md).
+    bool threeCentroid = false;
+};
+
+// One target in one frame.
+struct Observation {
+    int id = 0;            // index into TrackerConfig::targets
+    Point2 position;       // 2-D centroid, pixels (pixel centres at integers)
+    TargetState state = TargetState::kLost;
+    float confidence = 0;  // 1 isolated, <1 estimated inside a merge, small predicted, 0 lost
+    bool merged = false;   // shares its blob with another target or a distractor
+    int64_t area = 0;      // expected blob area (pixels)
+    Rect window;           // search window used this frame (empty: whole frame)
+};
+
+// Counters since construction (status dumps, benchmarks).
+struct TrackerStats {
+    uint64_t frames = 0;
+    uint64_t windowPixels = 0;     // segmented pixels
+    uint64_t fullFrameScans = 0;
+    uint64_t merges = 0;           // frames x targets estimated inside a merged blob
+    uint64_t splits = 0;           // merged groups resolved by the cross/oppose rule
+};
+
+class Tracker {
+public:
+    // Throws std::invalid_argument naming the offending field.
+    explicit Tracker(TrackerConfig config);
+    ~Tracker();
+    Tracker(const Tracker&) = delete;
+    Tracker& operator=(const Tracker&) = delete;
+
+    // Tracks one frame. Targets not initialised yet (no taught position, no T-pose) are
+    // searched for in the whole frame. The span stays valid until the next call.
+    std::span<const Observation> update(const ImageView& frame);
+
+    // Initialisation. T-pose: finds the configured body parts in `frame` (whole frame)
+    // and labels them by position (head highest, hands left/right of it, feet lowest).
+    // Returns false (nothing changed) when the blobs do not form a T-pose.
+    bool initialiseFromTPose(const ImageView& frame);
+    // Explicitly taught targets: target `id` is at `position` (e.g. a click).
+    void initialiseAt(int id, Point2 position);
+    // Forget all targets: the next update() re-initialises (taught positions, T-pose if
+    // every target has a body part, else whole-frame search).
+    void requestReinitialisation();
+
+    const TrackerConfig& config() const;
+    const TrackerStats& stats() const;
+    // The windows segmented in the last update (merged where they overlap).
+    std::span<const Rect> windows() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace st::track
