@@ -48,18 +48,23 @@ struct Shared {
     V16 h, s;
 };
 
+// Built by aggregate initialisation only: GCC will not inline a vector's default
+// constructor into an implicitly defined one for the NEON target.
 HWY_INLINE Shared shareRgb(V16 r, V16 g, V16 b) {
-    const D16 d;
     const DI16 di;
-    Shared x;
-    x.r = r, x.g = g, x.b = b;
-    x.vmax = hn::Max(r, hn::Max(g, b));
-    const V16 diff = hn::Sub(x.vmax, hn::Min(r, hn::Min(g, b)));
-    x.diff255 = hn::Sub(hn::ShiftLeft<8>(diff), diff);
-    x.dr = hn::Sub(hn::BitCast(di, r), hn::BitCast(di, b));
-    x.dg = hn::Sub(hn::BitCast(di, g), hn::BitCast(di, b));
-    (void)d;
-    return x;
+    const V16 vmax = hn::Max(r, hn::Max(g, b));
+    const V16 diff = hn::Sub(vmax, hn::Min(r, hn::Min(g, b)));
+    const V16 zero = hn::Zero(D16());
+    return Shared{r,
+                  g,
+                  b,
+                  vmax,
+                  hn::Sub(hn::ShiftLeft<8>(diff), diff),
+                  hn::Sub(hn::BitCast(di, r), hn::BitCast(di, b)),
+                  hn::Sub(hn::BitCast(di, g), hn::BitCast(di, b)),
+                  false,
+                  zero,
+                  zero};
 }
 
 // One step of restoring division: shift `bit` into the remainder, subtract the divisor
@@ -178,13 +183,12 @@ HWY_INLINE Chroma chromaTerms(V16 u, V16 v) {
     const D16 d;
     const DI16 di;
     const V16 u8 = hn::ShiftLeft<8>(u), v8 = hn::ShiftLeft<8>(v);
-    Chroma c;
-    c.rv = hn::Add(hn::BitCast(di, hn::MulHigh(v8, hn::Set(d, uint16_t(yuv::kCrv)))), hn::Set(di, int16_t(yuv::kOffR)));
-    c.gUv = hn::Sub(hn::Set(di, int16_t(yuv::kOffG)),
-                    hn::Add(hn::BitCast(di, hn::MulHigh(u8, hn::Set(d, uint16_t(yuv::kCgu)))),
-                            hn::BitCast(di, hn::MulHigh(v8, hn::Set(d, uint16_t(yuv::kCgv))))));
-    c.bu = hn::Add(hn::BitCast(di, hn::MulHigh(u8, hn::Set(d, uint16_t(yuv::kCbu)))), hn::Set(di, int16_t(yuv::kOffB)));
-    return c;
+    return Chroma{
+        hn::Add(hn::BitCast(di, hn::MulHigh(v8, hn::Set(d, uint16_t(yuv::kCrv)))), hn::Set(di, int16_t(yuv::kOffR))),
+        hn::Sub(hn::Set(di, int16_t(yuv::kOffG)),
+                hn::Add(hn::BitCast(di, hn::MulHigh(u8, hn::Set(d, uint16_t(yuv::kCgu)))),
+                        hn::BitCast(di, hn::MulHigh(v8, hn::Set(d, uint16_t(yuv::kCgv)))))),
+        hn::Add(hn::BitCast(di, hn::MulHigh(u8, hn::Set(d, uint16_t(yuv::kCbu)))), hn::Set(di, int16_t(yuv::kOffB)))};
 }
 
 HWY_INLINE V16 clampQ6(VI16 q6) {
