@@ -5,30 +5,40 @@ set(STEREOTRACK_VM_RUNNER ${PROJECT_SOURCE_DIR}/tests/vm/st-vm CACHE INTERNAL ""
 
 # st_add_vm_test(<name> [SOURCES ... [DEPS ...]] [COMMAND prog args...]
 #                [ARCH x86_64|arm64] [MODULES "mod param=value..." ...]
-#                [SETUP "busybox shell command" ...] [VM_ARGS ...]
+#                [SETUP "busybox shell command" ...] [VM_ARGS ...] [LAUNCHER prog...]
 #                [LABELS ...] [TIMEOUT s] [ARGS ...])
 # With SOURCES: a GoogleTest executable <name> (like st_add_test) run inside the guest
 # with ARGS. With COMMAND instead: that command line is run inside the guest. The whole
 # executable runs in one boot: one guest per test binary, not per test case.
+# LAUNCHER is put before the command inside the guest (e.g. tests/vm/with-udev).
 # Labelled "vm" (plus LABELS); exit 77 (skip) when qemu or the kernel is absent.
 # A SETUP string is one busybox sh command run before the chroot (use && to chain; a
 # ';' would split the CMake list).
 function(st_add_vm_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT;ARCH"
-                        "SOURCES;DEPS;LABELS;ARGS;MODULES;SETUP;VM_ARGS;COMMAND" ${ARGN})
+                        "SOURCES;DEPS;LABELS;ARGS;MODULES;SETUP;VM_ARGS;COMMAND;LAUNCHER" ${ARGN})
   if(NOT ARG_TIMEOUT)
-    set(ARG_TIMEOUT 120)
+    set(ARG_TIMEOUT 180)  # seconds on a quiet machine; emulation on a loaded one is slow
+  endif()
+  # VM tests are registered by the host build only: cross builds run unit tests under
+  # qemu-user, and their tests may link host-only targets (firmware core). An aarch64
+  # test for the arm64 guest is built with st_add_aarch64_program (below) and run with
+  # COMMAND ${<name>_AARCH64} ARCH arm64.
+  # The executable is still declared (not built by default, linking the dependencies
+  # that exist) so that callers may set properties on it.
+  if(CMAKE_CROSSCOMPILING)
+    if(ARG_SOURCES)
+      add_executable(${name} EXCLUDE_FROM_ALL ${ARG_SOURCES})
+      foreach(dep IN LISTS ARG_DEPS)
+        if(TARGET ${dep})
+          target_link_libraries(${name} PRIVATE ${dep})
+        endif()
+      endforeach()
+    endif()
+    return()
   endif()
   if(NOT ARG_ARCH)
-    # a cross build's binaries run on the guest of their own architecture
-    if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
-      set(ARG_ARCH arm64)
-    else()
-      set(ARG_ARCH x86_64)
-    endif()
-  endif()
-  if(CMAKE_CROSSCOMPILING AND NOT CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
-    return()  # no guest for this architecture (armhf)
+    set(ARG_ARCH x86_64)
   endif()
   math(EXPR guest_timeout "${ARG_TIMEOUT} - 10")
   set(vm ${STEREOTRACK_VM_RUNNER} --arch ${ARG_ARCH} --timeout ${guest_timeout})
@@ -49,7 +59,7 @@ function(st_add_vm_test name)
   else()
     message(FATAL_ERROR "st_add_vm_test(${name}): give SOURCES or COMMAND")
   endif()
-  add_test(NAME ${name} COMMAND ${vm} -- ${cmd})
+  add_test(NAME ${name} COMMAND ${vm} -- ${ARG_LAUNCHER} ${cmd})
   set_tests_properties(${name} PROPERTIES LABELS "vm;${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
     SKIP_RETURN_CODE 77)
 endfunction()
