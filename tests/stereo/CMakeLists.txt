@@ -37,7 +37,7 @@ if(STEREOTRACK_WITH_OPENCV AND TARGET st::calib)
   find_package(ZLIB REQUIRED)
   st_add_test(calibration_test
     SOURCES calibration_sample_test.cpp calibration_synthetic_test.cpp
-    DEPS st::calib ZLIB::ZLIB LABELS differential TIMEOUT 300)
+    DEPS st::calib st::replay ZLIB::ZLIB LABELS differential TIMEOUT 300)
   target_compile_definitions(calibration_test PRIVATE
     STEREOTRACK_OPENCV_SAMPLES="${STEREOTRACK_OPENCV_SAMPLES}"
     STEREO_CALIB_REFERENCE="${stereo_calib_reference}"

@@ -17,6 +17,8 @@
 #include <sstream>
 
 #include "calib/image_pairs.h"
+#include "calib/live_capture.h"
+#include "capture/image_folder_source.h"
 #include "calib/progress_bar.h"
 #include "calib/stereo_calibrator.h"
 #include "stereo/calibration_file.h"
@@ -260,6 +262,29 @@ TEST_F(SampleData, ToolCalibratesAndChecksFiles) {
     EXPECT_NE(readText(dir_ / "check.txt").find("bad.yml:5: key 'image_width'"), std::string::npos)
         << readText(dir_ / "check.txt");
     EXPECT_EQ(WEXITSTATUS(std::system(("'" ST_CALIBRATE_TOOL "' --bogus 1 > /dev/null 2>&1")) ), 2);
+}
+
+// Live capture through two real replay cameras (capture's ImageFolderSource over the
+// sample folder): the same views, and so the same calibration, as from the list.
+TEST_F(SampleData, LiveCaptureFromTwoReplayCameras) {
+    ReplayOptions o;
+    o.realTime = false;
+    o.epoch = std::make_shared<ReplayEpoch>();
+    ImageFolderSource left(dir_.string(), "left*.jpg", o), right(dir_.string(), "right*.jpg", o);
+    CalibrationSettings s;
+    s.pattern = {PatternKind::kChessboard, 9, 6, 0.025};
+    StereoCalibrator calibrator(s);
+    LiveCaptureOptions live;
+    live.views = 20;
+    live.minBoardMotionPx = 5;
+    const LiveCaptureResult res = captureCalibrationViews(left, right, calibrator, live);
+    EXPECT_EQ(res.error, 0);
+    EXPECT_EQ(res.pairs, 13u);
+    EXPECT_EQ(res.views, 13);
+    const CalibrationReport fromLive = calibrator.calibrate();
+    const CalibrationReport fromList = calibratorWith(s).calibrate();
+    EXPECT_NEAR(fromLive.stereoRmsPx, fromList.stereoRmsPx, 1e-9);
+    EXPECT_NEAR(fromLive.calibration.rig.leftToRight.T[0], fromList.calibration.rig.leftToRight.T[0], 1e-12);
 }
 
 TEST(ProgressBar, RendersCountsAndBars) {
