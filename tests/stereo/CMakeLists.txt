@@ -46,3 +46,10 @@ if(STEREOTRACK_WITH_OPENCV AND TARGET st::calib)
     add_dependencies(calibration_test opencv_stereo_calib_reference st-calibrate)
   endif()
 endif()
+
+# 3-D accuracy on the renderer's sequences (src/render, from the track engineer); built
+# once the renderer is in the tree.
+if(TARGET st::render AND TARGET st::vision)
+  st_add_test(stereo_accuracy_test SOURCES stereo_accuracy_test.cpp
+              DEPS st::stereo st::render st::vision LABELS accuracy TIMEOUT 300)
+endif()
