@@ -85,7 +85,7 @@ TEST(CalibrationFile, RoundTripIsExactInYamlAndXml) {
         EXPECT_EQ(back.rms, c.rms);
         EXPECT_EQ(back.epipolarError, c.epipolarError);
     }
-    const std::string path = ::testing::TempDir() + "/st_calib_roundtrip.xml";
+    const std::string path = test::scratchDir() + "/st_calib_roundtrip.xml";
     saveStereoCalibration(c, path);
     expectSameRig(c, loadStereoCalibration(path, {640, 480}));
 }
@@ -125,7 +125,7 @@ TEST(CalibrationFile, ReadsTheStereoCalibSamplePair) {
     ex.matrix("P1", 3, 4, r.P1);
     ex.matrix("P2", 3, 4, r.P2);
     ex.matrix("Q", 4, 4, r.Q);
-    const std::string dir = ::testing::TempDir();
+    const std::string dir = test::scratchDir();
     writeFileAtomically(dir + "/st_intrinsics.yml", in.finish());
     writeFileAtomically(dir + "/st_extrinsics.yml", ex.finish());
     const StereoCalibration back = loadStereoCalibrationPair(dir + "/st_intrinsics.yml",
@@ -293,7 +293,7 @@ TEST(CalibrationFile, XmlDamageNamesTheLine) {
 TEST(CalibrationFile, SavingRefusesAnInvalidCalibration) {
     StereoCalibration c = makeCalibration();
     c.rig.left.fx = std::nan("");
-    const std::string path = ::testing::TempDir() + "/st_bad_save.yml";
+    const std::string path = test::scratchDir() + "/st_bad_save.yml";
     expectFormatError([&] { saveStereoCalibration(c, path); }, {"st_bad_save.yml", "key 'K1'", "non-finite"});
     EXPECT_THROW(readFileStorage(path), FileFormatError);  // nothing was written
 }

@@ -22,6 +22,7 @@
 #include "calib/progress_bar.h"
 #include "calib/stereo_calibrator.h"
 #include "stereo/calibration_file.h"
+#include "stereo_test_util.h"
 
 namespace st {
 namespace {
@@ -41,7 +42,7 @@ std::string readText(const fs::path& p) {
 class SampleData : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
-        dir_ = fs::path(::testing::TempDir()) / "st_stereo_calib_sample";
+        dir_ = fs::path(test::scratchDir()) / "st_stereo_calib_sample";
         fs::remove_all(dir_);
         fs::create_directories(dir_);
         const fs::path list = fs::path(kSamples) / "stereo_calib.xml";

@@ -45,7 +45,7 @@ TEST(FileStorageDifferential, WeReadWhatOpenCvWrites) {
     std::mt19937_64 rng(99);
     for (const char* ext : {".yml", ".xml"}) {
         for (int trial = 0; trial < 20; ++trial) {
-            const std::string path = ::testing::TempDir() + "/st_cvwrite_" + std::to_string(trial) + ext;
+            const std::string path = test::scratchDir() + "/st_cvwrite_" + std::to_string(trial) + ext;
             std::vector<cv::Mat> mats;
             std::vector<double> reals;
             {
@@ -91,7 +91,7 @@ TEST(FileStorageDifferential, OpenCvReadsWhatWeWrite) {
                          std::vector<double>(mats.back().begin<double>(), mats.back().end<double>()));
             }
             w.real("pi", M_PI);
-            const std::string path = ::testing::TempDir() + "/st_ourwrite_" + std::to_string(trial) +
+            const std::string path = test::scratchDir() + "/st_ourwrite_" + std::to_string(trial) +
                                      (format == StorageFormat::kXml ? ".xml" : ".yml");
             writeFileAtomically(path, w.finish());
             cv::FileStorage fs(path, cv::FileStorage::READ);
@@ -112,7 +112,7 @@ TEST(FileStorageDifferential, OpenCvReadsWhatWeWrite) {
 TEST(FileStorageDifferential, CalibrationFileLoadsInOpenCv) {
     const StereoCalibration c = test::makeCalibration();
     for (const char* ext : {".yml", ".xml"}) {
-        const std::string path = ::testing::TempDir() + "/st_calib_cv" + ext;
+        const std::string path = test::scratchDir() + "/st_calib_cv" + ext;
         saveStereoCalibration(c, path);
         cv::FileStorage fs(path, cv::FileStorage::READ);
         ASSERT_TRUE(fs.isOpened());

@@ -247,7 +247,7 @@ TEST(FileStorageWriter, RoundTripsExactlyInBothFormats) {
 TEST(FileStorageFiles, ReadErrorsNameTheFile) {
     expectFormatError([] { readFileStorage("/nonexistent/calib.yml"); },
                       {"/nonexistent/calib.yml", "cannot open"});
-    const std::string dir = ::testing::TempDir();
+    const std::string dir = test::scratchDir();
     const std::string gz = dir + "/st_fs_test.yml.gz";
     writeFileAtomically(gz, std::string("\x1f\x8b\x08\x00junk", 8));
     expectFormatError([&] { readFileStorage(gz); }, {"gzip"});

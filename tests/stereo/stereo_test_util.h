@@ -5,7 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <stdlib.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <random>
 #include <string>
@@ -14,6 +18,26 @@
 #include "stereo/geometry.h"
 
 namespace st::test {
+
+// A folder of this test process's own (tests of several worktrees share /tmp and may run
+// at the same time), removed with its contents when the process ends.
+inline const std::string& scratchDir() {
+    struct Folder {
+        std::string path;
+        Folder() {
+            const char* base = std::getenv("TMPDIR");
+            std::string pattern = std::string(base && *base ? base : "/tmp") + "/stereotrack-stereo-XXXXXX";
+            if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
+            path = pattern;
+        }
+        ~Folder() {
+            std::error_code ec;
+            std::filesystem::remove_all(path, ec);
+        }
+    };
+    static const Folder folder;
+    return folder.path;
+}
 
 inline StereoRig makeRig(double baseline = 0.12, bool distorted = true) {
     StereoRig rig;
