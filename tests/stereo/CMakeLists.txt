@@ -37,7 +37,7 @@ if(STEREOTRACK_WITH_OPENCV AND TARGET st::calib)
   find_package(ZLIB REQUIRED)
   st_add_test(calibration_test
     SOURCES calibration_sample_test.cpp calibration_synthetic_test.cpp
-    DEPS st::calib ZLIB::ZLIB LABELS differential TIMEOUT 300)
+    DEPS st::calib st::replay ZLIB::ZLIB LABELS differential TIMEOUT 300)
   target_compile_definitions(calibration_test PRIVATE
     STEREOTRACK_OPENCV_SAMPLES="${STEREOTRACK_OPENCV_SAMPLES}"
     STEREO_CALIB_REFERENCE="${stereo_calib_reference}"
@@ -45,4 +45,11 @@ if(STEREOTRACK_WITH_OPENCV AND TARGET st::calib)
   if(TARGET opencv_stereo_calib_reference)
     add_dependencies(calibration_test opencv_stereo_calib_reference st-calibrate)
   endif()
+endif()
+
+# 3-D accuracy on the renderer's sequences (src/render, from the track engineer); built
+# once the renderer is in the tree.
+if(TARGET st::render AND TARGET st::vision)
+  st_add_test(stereo_accuracy_test SOURCES stereo_accuracy_test.cpp
+              DEPS st::stereo st::render st::vision LABELS accuracy TIMEOUT 300)
 endif()
