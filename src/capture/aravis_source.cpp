@@ -82,6 +82,10 @@ struct AravisSource::Generation {
     uint64_t lastRawId = 0;  // of the newest frame
     uint64_t newest = 0;     // its position since this connection
     uint64_t seen = 0;       // buffers of any status handed over by Aravis
+    // Camera clock to host monotonic (see mapCameraTime).
+    bool haveOffset = false;
+    int64_t offsetNs = 0;
+    int64_t lastArrivalNs = 0;
 
     ~Generation() {
         if (camera) {
@@ -477,6 +481,25 @@ uint64_t AravisSource::unwrapFrameId(uint64_t raw) {
     return uint64_t(-delta) > g.newest ? 0 : g.newest - uint64_t(-delta);
 }
 
+// The camera's own timestamp (exposure, in its clock) on the host's CLOCK_MONOTONIC:
+// plus the smallest (arrival - camera time) seen, which is the clock offset plus the
+// shortest transfer. Host arrival times alone jitter with the scheduling of Aravis's
+// receive thread (tens of ms on a loaded board); the camera's do not. The minimum is
+// let rise by 100 ppm of elapsed time so that it follows a drifting camera clock.
+int64_t AravisSource::mapCameraTime(Generation& g, uint64_t cameraNs, int64_t arrivalNs) const {
+    if (config_.timestamps == AravisTimestamps::kHostArrival || cameraNs == 0) return arrivalNs;
+    const int64_t sample = arrivalNs - int64_t(cameraNs);
+    if (!g.haveOffset) {
+        g.haveOffset = true;
+        g.offsetNs = sample;
+    } else {
+        const int64_t elapsed = arrivalNs - g.lastArrivalNs;
+        g.offsetNs = std::min(g.offsetNs + (elapsed > 0 ? elapsed / 10'000 : 0), sample);
+    }
+    g.lastArrivalNs = arrivalNs;
+    return int64_t(cameraNs) + g.offsetNs;
+}
+
 // Frames the camera numbered that never arrived, whole or not (so far: a late frame
 // may still turn up and lower it).
 uint64_t AravisSource::neverSeen(const Generation& g) {
@@ -558,7 +581,8 @@ int AravisSource::next(Frame& frame, int timeoutMs) {
         frame.image.stride = stride;
         frame.image.format = *format;
         const guint64 sysTs = arv_buffer_get_system_timestamp(buffer);
-        frame.timestampNs = sysTs ? monotonicFromRealtime(sysTs) : lastActivityNs_;
+        const int64_t arrival = sysTs ? monotonicFromRealtime(sysTs) : lastActivityNs_;
+        frame.timestampNs = mapCameraTime(*current_, arv_buffer_get_timestamp(buffer), arrival);
         frame.sequence = sequence;
         frame.hasTriggerCount = config_.trigger != AravisTrigger::kFreeRun;
         frame.triggerCount = uint32_t(sequence);

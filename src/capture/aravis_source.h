@@ -20,6 +20,11 @@ enum class AravisTrigger : uint8_t {
     kHardware,  // a frame per edge on triggerSource (e.g. the rig's GPIO strobe)
 };
 
+enum class AravisTimestamps : uint8_t {
+    kCameraClock,  // the camera's exposure timestamp, mapped onto the host clock
+    kHostArrival,  // when the frame's first packet reached the host
+};
+
 struct AravisConfig {
     // Which camera: an IPv4 address ("192.168.10.20"), an Aravis device id or name
     // ("Basler-21234567", "Aravis-Fake-GV01", "Fake_1" for Aravis's in-process fake), or
@@ -42,6 +47,7 @@ struct AravisConfig {
     int socketBufferBytes = 0;  // 0: Aravis sizes the receive buffer to one frame
     bool packetResend = true;
     int buffers = 8;  // stream buffers; the consumer may hold all but one or two
+    AravisTimestamps timestamps = AravisTimestamps::kCameraClock;
     // A camera silent for this long is probed; if it does not answer (or Aravis's
     // heartbeat reports control lost) it is treated as gone and reopened in the
     // background with exponential backoff between attempts.
@@ -73,8 +79,8 @@ uint32_t toPfnc(PixelFormat format);  // 0: no 8-bit PFNC equivalent
 // Zero copy: a frame's pixels are the Aravis stream buffer itself; release() pushes the
 // buffer back to the stream. Incomplete frames are counted as errors and never handed
 // out; frames the camera numbered but that never arrived count as dropped.
-// Timestamps: host CLOCK_MONOTONIC of the frame's first packet (the leader, sent at
-// the end of exposure). Frames carry the camera's frame counter (GVSP block id,
+// Timestamps: CLOCK_MONOTONIC; by default the camera's own timestamp mapped onto the
+// host clock (see AravisTimestamps), else when the frame's first packet arrived. Frames carry the camera's frame counter (GVSP block id,
 // unwrapped) as sequence and, when triggered, as trigger count.
 // next()/release() belong to one thread; softwareTrigger(), transportStats(),
 // counters() and error() may be called from any thread.
@@ -117,6 +123,7 @@ private:
     void retireCurrent();
     uint64_t unwrapFrameId(uint64_t raw);
     static uint64_t neverSeen(const Generation& g);
+    int64_t mapCameraTime(Generation& g, uint64_t cameraNs, int64_t arrivalNs) const;
     void updateStats(bool failed);
     void accumulate(const Generation& g);
     AravisTransportStats liveStats(const Generation& g) const;
