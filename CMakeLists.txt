@@ -29,13 +29,17 @@ add_subdirectory(src)
 
 if(STEREOTRACK_BUILD_TESTS)
   enable_testing()
-  add_subdirectory(tests)
 endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/firmware/CMakeLists.txt AND NOT CMAKE_CROSSCOMPILING)
   # The firmware's hardware-free core is built and tested on the host; the MCU image
   # itself is a separate build with toolchains/arm-none-eabi.cmake.
+  # Before tests/: the link tests drive the firmware core (st::firmware_core).
   add_subdirectory(firmware)
+endif()
+
+if(STEREOTRACK_BUILD_TESTS)
+  add_subdirectory(tests)
 endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/StereotrackPackaging.cmake)
