@@ -46,13 +46,21 @@ Point2 predictVelocityAveraged(const MotionHistory& h, const MotionParams& p) {
 }
 
 Encounter classifyEncounter(const MotionHistory& h, int k, double tolerance) {
-    // The average over k frames ending one frame ago, against the latest velocity.
+    k = std::min(k, h.size() - 1);
+    if (k < 2) return Encounter::kOppose;
     const Point2 avg = averageVelocity(h, k);
     const double speed = std::hypot(avg.x, avg.y);
     if (speed < 1e-9) return Encounter::kOppose;  // standing still: it stays on its side
-    const Point2 last = h.velocity(0);
-    const double along = (last.x * avg.x + last.y * avg.y) / speed;
-    return speed - along <= tolerance * speed ? Encounter::kCross : Encounter::kOppose;
+    // The speed along the average's direction in the newer half of the k frames against
+    // the older half: one frame's velocity alone is too noisy when the estimates come
+    // from inside a merging blob.
+    const int half = k / 2;
+    auto along = [&](int from, int to) {  // (C(t - from) - C(t - to)) / (to - from), projected
+        const Point2 a = h.at(from), b = h.at(to);
+        return ((a.x - b.x) * avg.x + (a.y - b.y) * avg.y) / speed / double(to - from);
+    };
+    const double recent = along(0, half), older = along(half, k);
+    return recent >= (1 - tolerance) * older ? Encounter::kCross : Encounter::kOppose;
 }
 
 }  // namespace st::track

@@ -2,6 +2,7 @@
 // Motion prediction of one target in one camera (paper 1 §4.2, §4.4, eqs. 2 and 3).
 
 #include <array>
+#include <cstdint>
 
 #include "track/tracker.h"
 
@@ -46,11 +47,13 @@ Point2 predictVelocity(const MotionHistory& h, const MotionParams& p);
 Point2 averageVelocity(const MotionHistory& h, int k);
 Point2 predictVelocityAveraged(const MotionHistory& h, const MotionParams& p);
 
-// After two targets appear at one coordinate: the sign of A(t) - v(t-1) (speeds along
-// the direction of A) tells whether the target kept its speed into the meeting (<= 0:
-// it passes through, cross) or was slowing down towards it (> 0: it turns back,
-// oppose). `tolerance` is the fraction of |A| still counted as "kept its speed".
+// After two targets appear at one coordinate (eq. 3's test): did the target keep its
+// speed into the meeting (it passes through: cross) or was it slowing down (it turns
+// back: oppose)? The speed along the k-frame average direction over the newer half of
+// the k frames is compared with the older half (the paper compares the average with
+// the last frame's velocity; halves are less noisy); `tolerance` is the fraction of
+// the older speed the newer may lose and still count as kept.
 enum class Encounter : uint8_t { kCross, kOppose };
-Encounter classifyEncounter(const MotionHistory& h, int k, double tolerance = 0.25);
+Encounter classifyEncounter(const MotionHistory& h, int k = 6, double tolerance = 0.25);
 
 }  // namespace st::track

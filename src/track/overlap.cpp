@@ -48,7 +48,12 @@ void collectEdges(const FrameMask& mask, int cls, const Rect& region, std::vecto
 
 int boundaryOwner(Point2 pixel, Point2 self, double selfRadius, std::span<const Point2> centres,
                   std::span<const double> radii) {
-    auto rel = [&](Point2 c, double r) { return std::hypot(pixel.x - c.x, pixel.y - c.y) / std::max(r, 1.0); };
+    // Power distance d^2 - r^2: for touching discs the split is their common tangent,
+    // for overlapping ones the line through the two intersection points.
+    auto rel = [&](Point2 c, double r) {
+        const double dx = pixel.x - c.x, dy = pixel.y - c.y;
+        return dx * dx + dy * dy - r * r;
+    };
     double best = rel(self, selfRadius);
     int owner = -1;
     for (size_t i = 0; i < centres.size(); ++i) {

@@ -54,8 +54,8 @@ RegionCentroid centroidNear(const FrameMask& mask, int cls, const Rect& region, 
                             std::span<const double> otherRadii = {});
 
 // Boundary elimination between touching targets (Fig. 12): the pixel goes to the target
-// with the smallest distance to its centre relative to its radius (an Apollonius split
-// between discs of different size, the perpendicular bisector for equal ones).
+// of least power distance |p - c|^2 - r^2 (the radical axis of the two discs: their
+// common tangent when they touch, the perpendicular bisector for equal ones).
 // Returns -1 for `self`, else the index into `centres` of the owner.
 int boundaryOwner(Point2 pixel, Point2 self, double selfRadius, std::span<const Point2> centres,
                   std::span<const double> radii);

@@ -90,6 +90,11 @@ struct Tracker::Impl {
         double hx = std::abs(t.velocity.x) + 1.5 * t.radius + config.windowMargin + grow;
         double hy = std::abs(t.velocity.y) + 1.5 * t.radius + config.windowMargin + grow;
         const double limit = double(maxWindowArea());
+        if (t.history.size() < 3 || !t.sizeKnown) {
+            // Motion not known yet (just initialised): the largest window allowed.
+            hx = 0.5 * std::sqrt(limit * config.width / config.height);
+            hy = 0.5 * std::sqrt(limit * config.height / config.width);
+        }
         if (4 * hx * hy > limit) {
             const double s = std::sqrt(limit / (4 * hx * hy));
             hx *= s;
@@ -147,14 +152,24 @@ struct Tracker::Impl {
             if (!cut) continue;
             for (TargetTrack& t : targets) {
                 if (t.window.empty() || intersect(t.window, b.bbox).empty()) continue;
-                const Rect g = intersect(unite(t.window, inflate(b.bbox, 3)), f);
-                if (g.area() <= maxWindowArea() && !(g == t.window)) {
+                // The cut blob may extend up to a target diameter beyond the edge.
+                Rect g = intersect(unite(t.window, inflate(b.bbox, int(2 * t.radius) + 3)), f);
+                if (g.area() > maxWindowArea()) g = intersect(limitedAround(b.bbox), f);
+                if (!(g == t.window)) {
                     t.window = g;
                     grown = true;
                 }
             }
         }
         return grown;
+    }
+
+    // The largest window allowed, of the frame's aspect, centred on `r`.
+    Rect limitedAround(const Rect& r) const {
+        const double limit = double(maxWindowArea());
+        const int w = int(std::sqrt(limit * config.width / config.height));
+        const int h = int(limit / std::max(w, 1));
+        return {r.x + r.width / 2 - w / 2, r.y + r.height / 2 - h / 2, w, h};
     }
 
     void buildWindows(bool fullFrame) {
@@ -175,6 +190,7 @@ struct Tracker::Impl {
     bool tpose(const ImageView& frame);
     void accept(TargetTrack& t, Point2 p, float confidence, bool merged);
     void unseen(TargetTrack& t);
+    void collapse(TargetTrack& t);
     void resetTarget(TargetTrack& t, Point2 p, double area);
 };
 
@@ -260,6 +276,7 @@ void Tracker::Impl::measureGroup(int j) {
     // theirs. The front target (whole outline visible) goes first.
     std::array<double, Associator::kMaxClusterTargets> own{};
     std::array<uint8_t, Associator::kMaxClusterTargets> done{};
+    const std::array<OutlineMatch, Associator::kMaxClusterTargets> first = match;
     for (size_t a = 0; a < n; ++a) own[a] = match[a].support;
     if (n > 1) {
         ownEdges[0].assign(edges.begin(), edges.end());
@@ -298,25 +315,61 @@ void Tracker::Impl::measureGroup(int j) {
         accept(t1, q[firstIsLow ? 1 : 0], 0.5f, true);
         return;
     }
+    // Stacked: a target not found on edges of its own whose outline first matched
+    // where a found one's did - "appears at the same coordinate" (§4.4). Both are then
+    // collapsed: their identities come back by the cross / oppose rule.
+    std::array<int, Associator::kMaxClusterTargets> stackedOn;
+    stackedOn.fill(-1);
+    for (size_t a = 0; a < n; ++a) {
+        const TargetTrack& t = targets[size_t(members[a])];
+        if (done[a] || !t.outline.valid()) continue;
+        for (size_t p = 0; p < n; ++p)
+            if (done[p] && std::hypot(first[a].centre.x - first[p].centre.x, first[a].centre.y - first[p].centre.y) <
+                               0.5 * std::min(t.radius, targets[size_t(members[p])].radius))
+                stackedOn[a] = int(p);
+    }
+    if (config.crossOppose) {
+        for (size_t a = 0; a < n; ++a) {
+            if (stackedOn[a] < 0) continue;
+            collapse(targets[size_t(members[a])]);
+            collapse(targets[size_t(members[size_t(stackedOn[a])])]);
+        }
+        // Collapsed targets found apart again: which found position is whose follows
+        // from the side each is expected on (cross: beyond, oppose: back).
+        for (size_t a = 0; a < n; ++a)
+            for (size_t c = a + 1; c < n; ++c) {
+                TargetTrack& s = targets[size_t(members[a])];
+                TargetTrack& u = targets[size_t(members[c])];
+                if (!done[a] || !done[c] || !s.collapsed || !u.collapsed) continue;
+                const double ux = match[c].centre.x - match[a].centre.x, uy = match[c].centre.y - match[a].centre.y;
+                const double sa = s.expectedDirection.x * ux + s.expectedDirection.y * uy;
+                const double sc = u.expectedDirection.x * ux + u.expectedDirection.y * uy;
+                if (sa > sc) std::swap(match[a], match[c]);
+            }
+    }
     if (getenv("TRACK_DEBUG"))
         for (size_t a = 0; a < n; ++a) {
             const TargetTrack& t = targets[size_t(members[a])];
-            fprintf(stderr, "  frame %lld blob %d area %lld: %s pred %.1f %.1f match %.1f %.1f support %.2f own %.2f cost %.0f edges %zu own %zu tmplEdges %d\n",
+            fprintf(stderr, "  frame %lld blob %d area %lld: %s pred %.1f %.1f match %.1f %.1f support %.2f own %.2f stacked %d coll %d dir %.2f %.2f\n",
                     (long long)frameIndex, j, (long long)b.area, t.spec.name.c_str(), t.predicted.x, t.predicted.y, match[a].centre.x,
-                    match[a].centre.y, match[a].support, own[a], match[a].cost, edges.size(), n > 1 ? ownEdges[a].size() : 0, t.outline.edgeCount());
+                    match[a].centre.y, match[a].support, own[a], stackedOn[a], int(t.collapsed), t.expectedDirection.x, t.expectedDirection.y);
         }
     for (size_t a = 0; a < n; ++a) {
         TargetTrack& t = targets[size_t(members[a])];
-        if (t.outline.valid() && own[a] >= config.minOwnSupport) {
+        if (t.outline.valid() && done[a] && n > 1) {
+            accept(t, match[a].centre, float(0.4 + 0.5 * match[a].support), true);
+        } else if (t.outline.valid() && n == 1 && own[a] >= config.minOwnSupport) {
             accept(t, match[a].centre, float(0.4 + 0.5 * match[a].support), true);
         } else if (!t.outline.valid()) {
             const RegionCentroid c = centroidNear(mask, b.cls, b.bbox, t.predicted, 0.5 * t.radius + 1);
             accept(t, c.area ? c.centre : t.predicted, 0.4f, true);
         } else {
-            // Hidden behind / inside the others: carried by the prediction, kept in the blob.
-            const double x = std::clamp(t.predicted.x, double(b.bbox.x), double(b.bbox.right() - 1));
-            const double y = std::clamp(t.predicted.y, double(b.bbox.y), double(b.bbox.bottom() - 1));
-            t.pos = {x, y};
+            // Hidden behind / inside the others: with the one it is stacked on, else
+            // carried by the prediction, kept inside the blob.
+            Point2 p = stackedOn[a] >= 0 ? match[size_t(stackedOn[a])].centre : t.predicted;
+            p.x = std::clamp(p.x, double(b.bbox.x), double(b.bbox.right() - 1));
+            p.y = std::clamp(p.y, double(b.bbox.y), double(b.bbox.bottom() - 1));
+            t.pos = p;
             t.history.push(t.pos);
             t.state = TargetState::kPredicted;
             t.confidence = 0.3f;
@@ -324,30 +377,32 @@ void Tracker::Impl::measureGroup(int j) {
             t.unseen = 0;
         }
     }
-    // Targets that now appear at one coordinate: remember how each came in (eq. 3).
-    for (size_t a = 0; a < n; ++a)
-        for (size_t c = a + 1; c < n; ++c) {
-            TargetTrack& s = targets[size_t(members[a])];
-            TargetTrack& u = targets[size_t(members[c])];
-            const double d = std::hypot(s.pos.x - u.pos.x, s.pos.y - u.pos.y);
-            if (d >= 0.5 * std::min(s.radius, u.radius)) continue;
-            for (TargetTrack* t : {&s, &u}) {
-                if (t->collapsed) continue;
-                // The history before this frame's (collapsed) estimate.
-                MotionHistory before = t->history;
-                MotionHistory trimmed;
-                for (int k = std::min(before.size(), MotionHistory::kCapacity) - 1; k >= 1; --k)
-                    trimmed.push(before.at(k));
-                const Point2 avg = averageVelocity(trimmed, config.averageFrames);
-                const double speed = std::hypot(avg.x, avg.y);
-                const Encounter e = classifyEncounter(trimmed, config.averageFrames);
-                const double sign = e == Encounter::kCross ? 1.0 : -1.0;
-                t->collapsed = true;
-                t->collapsedAt = t->pos;
-                t->expectedDirection =
-                    speed > 1e-6 ? Point2{sign * avg.x / speed, sign * avg.y / speed} : Point2{};
-            }
+    // Collapsed targets that are a radius apart again are followed by position.
+    for (size_t a = 0; a < n; ++a) {
+        TargetTrack& t = targets[size_t(members[a])];
+        if (!t.collapsed || !done[a]) continue;
+        double nearest = 1e300;
+        for (size_t c = 0; c < n; ++c)
+            if (c != a) nearest = std::min(nearest, std::hypot(t.pos.x - targets[size_t(members[c])].pos.x,
+                                                               t.pos.y - targets[size_t(members[c])].pos.y));
+        if (nearest > t.radius) {
+            t.collapsed = false;
+            ++stats.splits;
         }
+    }
+}
+
+// Remembers how the target came into a meeting (eq. 3): the k-frame average velocity
+// and whether it kept its speed (cross: it will come out beyond) or was slowing down
+// (oppose: it will turn back). Called before this frame's position is added.
+void Tracker::Impl::collapse(TargetTrack& t) {
+    if (t.collapsed) return;
+    const Point2 avg = averageVelocity(t.history, config.averageFrames);
+    const double speed = std::hypot(avg.x, avg.y);
+    const double sign = classifyEncounter(t.history, config.encounterFrames) == Encounter::kCross ? 1.0 : -1.0;
+    t.collapsed = true;
+    t.collapsedAt = t.pos;
+    t.expectedDirection = speed > 1e-6 ? Point2{sign * avg.x / speed, sign * avg.y / speed} : Point2{};
 }
 
 void Tracker::Impl::measure() {
@@ -530,6 +585,8 @@ Tracker::Tracker(TrackerConfig config) {
         throw std::invalid_argument("tracker: segmenter.maxWidth/maxHeight must cover the frame");
     if (config.averageFrames < 1 || config.averageFrames >= MotionHistory::kCapacity)
         throw std::invalid_argument("tracker: averageFrames must be 1..15");
+    if (config.encounterFrames < 2 || config.encounterFrames >= MotionHistory::kCapacity)
+        throw std::invalid_argument("tracker: encounterFrames must be 2..15");
     if (config.maxWindowFraction <= 0 || config.maxWindowFraction > 1)
         throw std::invalid_argument("tracker: maxWindowFraction must be in (0, 1]");
     if (config.reacquireEvery < 1) throw std::invalid_argument("tracker: reacquireEvery must be >= 1");

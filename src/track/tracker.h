@@ -47,6 +47,7 @@ struct TrackerConfig {
     // decelerates and set to 0 on an axis whose motion reverses; k frames of average.
     double acceleration = 0.5;
     int averageFrames = 4;                 // k
+    int encounterFrames = 6;               // frames the cross / oppose test looks back
     double maxWindowFraction = 1.0 / 16;   // search window area <= this x frame area
     int windowMargin = 6;                  // pixels around blob + motion
     int maxPredictedFrames = 12;           // unseen this long -> lost
@@ -60,6 +61,9 @@ struct TrackerConfig {
     // The three-centroid average (paper 1 §4) as the isolated target's value instead of
     // the blob's centroid. It leads a moving target by about pi r / 12 (docs/TRACKING.md).
     bool threeCentroid = false;
+    // Identities after targets stacked at one coordinate come apart: by the cross /
+    // oppose rule of eq. 3 (off: by their predicted positions alone; tests only).
+    bool crossOppose = true;
 };
 
 // One target in one frame.

@@ -3,3 +3,4 @@ target_include_directories(track_scenario_harness PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(track_scenario_harness PUBLIC st::track st::render PRIVATE stereotrack_build_flags)
 add_executable(track_scenario_report run_scenario_main.cpp)
 target_link_libraries(track_scenario_report PRIVATE track_scenario_harness stereotrack_build_flags)
+
