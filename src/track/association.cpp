@@ -30,7 +30,8 @@ double Associator::clusterCost(std::span<const AssociationTarget> targets, std::
         const double r2 = t.radius * t.radius;
         const int j = choice[a];
         if (j < 0) {
-            cost += 4 * r2;  // not seen: as costly as being two radii off
+            // Not seen: as costly as being two radii or the whole gate off.
+            cost += std::max(4 * r2, t.gate * t.gate);
             continue;
         }
         const Blob& b = blobs[size_t(j)];

@@ -23,6 +23,12 @@ public:
     Point2 at(int back) const { return pos_[size_t((head_ - back + kCapacity) % kCapacity)]; }
     // v(t - back) = C(t - back) - C(t - back - 1); zero where the history is too short.
     Point2 velocity(int back = 0) const;
+    // The same history without its `n` newest positions.
+    MotionHistory withoutNewest(int n) const {
+        MotionHistory h;
+        for (int b = count_ - 1; b >= n; --b) h.push(at(b));
+        return h;
+    }
 
 private:
     std::array<Point2, kCapacity> pos_{};

@@ -20,6 +20,7 @@ struct TargetTrack {
     Point2 pos, predicted, velocity;
     MotionHistory history;
     double area = 0, radius = 0;
+    double boxWidth = 0, boxHeight = 0;  // blob bounding box while isolated
     Rect window;
     OutlineTemplate outline;
     int unseen = 0;
@@ -101,8 +102,8 @@ struct Tracker::Impl {
             hy *= s;
         }
         const double cx = 0.5 * (t.pos.x + t.predicted.x), cy = 0.5 * (t.pos.y + t.predicted.y);
-        t.window = intersect(Rect{int(std::floor(cx - hx)), int(std::floor(cy - hy)), int(2 * hx) + 1,
-                                  int(2 * hy) + 1},
+        t.window = intersect(withinLimit(Rect{int(std::floor(cx - hx)), int(std::floor(cy - hy)),
+                                              int(2 * hx) + 1, int(2 * hy) + 1}),
                              frameRect());
     }
 
@@ -154,7 +155,7 @@ struct Tracker::Impl {
                 if (t.window.empty() || intersect(t.window, b.bbox).empty()) continue;
                 // The cut blob may extend up to a target diameter beyond the edge.
                 Rect g = intersect(unite(t.window, inflate(b.bbox, int(2 * t.radius) + 3)), f);
-                if (g.area() > maxWindowArea()) g = intersect(limitedAround(b.bbox), f);
+                if (g.area() > maxWindowArea()) g = intersect(withinLimit(limitedAround(b.bbox)), f);
                 if (!(g == t.window)) {
                     t.window = g;
                     grown = true;
@@ -162,6 +163,20 @@ struct Tracker::Impl {
             }
         }
         return grown;
+    }
+
+    // `r` trimmed (about its centre) to the area limit, rounding included.
+    Rect withinLimit(Rect r) const {
+        while (r.area() > maxWindowArea()) {
+            if (r.width * config.height >= r.height * config.width) {
+                r.width -= 2;
+                r.x += 1;
+            } else {
+                r.height -= 2;
+                r.y += 1;
+            }
+        }
+        return r;
     }
 
     // The largest window allowed, of the frame's aspect, centred on `r`.
@@ -202,6 +217,7 @@ void Tracker::Impl::resetTarget(TargetTrack& t, Point2 p, double area) {
     t.history.clear();
     t.history.push(p);
     t.area = area;
+    t.boxWidth = t.boxHeight = 0;
     t.sizeKnown = area > 0;
     t.radius = radiusOf(area);
     t.unseen = 0;
@@ -239,7 +255,11 @@ void Tracker::Impl::measureGroup(int j) {
     if (members.size() == 1) {
         TargetTrack& t = targets[size_t(members[0])];
         const double ratio = double(b.area) / std::max(t.area, 1.0);
-        const bool sized = ratio <= config.mergeAreaRatio && ratio >= 1.0 / config.mergeAreaRatio;
+        // Merge detection: the blob is larger than the target was (area), or wider or
+        // taller (a same-coloured neighbour overlapping it mostly adds little area).
+        const bool boxed = t.boxWidth <= 0 || config.mergeAreaRatio > 1e6 ||
+                           (b.bbox.width <= t.boxWidth + 2.5 && b.bbox.height <= t.boxHeight + 2.5);
+        const bool sized = ratio <= config.mergeAreaRatio && ratio >= 1.0 / config.mergeAreaRatio && boxed;
         if (!t.sizeKnown) t.area = double(b.area);
         if (sized || !t.outline.valid() || !t.sizeKnown) {
             t.sizeKnown = true;
@@ -248,6 +268,12 @@ void Tracker::Impl::measureGroup(int j) {
             accept(t, p, 1.0f, false);
             t.area += 0.3 * (double(b.area) - t.area);
             t.radius = radiusOf(t.area);
+            if (t.boxWidth <= 0) {
+                t.boxWidth = b.bbox.width;
+                t.boxHeight = b.bbox.height;
+            }
+            t.boxWidth += 0.5 * (b.bbox.width - t.boxWidth);
+            t.boxHeight += 0.5 * (b.bbox.height - t.boxHeight);
             t.outline.build(mask, b.cls, b.bbox, {b.cx, b.cy}, scratch);
             if (t.collapsed) ++stats.splits;
             t.collapsed = false;
@@ -366,7 +392,7 @@ void Tracker::Impl::measureGroup(int j) {
         } else {
             // Hidden behind / inside the others: with the one it is stacked on, else
             // carried by the prediction, kept inside the blob.
-            Point2 p = stackedOn[a] >= 0 ? match[size_t(stackedOn[a])].centre : t.predicted;
+            Point2 p = stackedOn[a] >= 0 && config.crossOppose ? match[size_t(stackedOn[a])].centre : t.predicted;
             p.x = std::clamp(p.x, double(b.bbox.x), double(b.bbox.right() - 1));
             p.y = std::clamp(p.y, double(b.bbox.y), double(b.bbox.bottom() - 1));
             t.pos = p;
@@ -399,7 +425,15 @@ void Tracker::Impl::collapse(TargetTrack& t) {
     if (t.collapsed) return;
     const Point2 avg = averageVelocity(t.history, config.averageFrames);
     const double speed = std::hypot(avg.x, avg.y);
-    const double sign = classifyEncounter(t.history, config.encounterFrames) == Encounter::kCross ? 1.0 : -1.0;
+    // The newest estimate, taken as the targets were closing in on one coordinate, is
+    // the least reliable: the test looks at the frames before it.
+    const MotionHistory before = t.history.withoutNewest(1);
+    const double sign = classifyEncounter(before, config.encounterFrames) == Encounter::kCross ? 1.0 : -1.0;
+    if (getenv("TRACK_DEBUG")) {
+        fprintf(stderr, "  collapse %s sign %.0f hist", t.spec.name.c_str(), sign);
+        for (int i = 0; i < std::min(8, t.history.size()); ++i) fprintf(stderr, " %.1f", t.history.at(i).x);
+        fprintf(stderr, "\n");
+    }
     t.collapsed = true;
     t.collapsedAt = t.pos;
     t.expectedDirection = speed > 1e-6 ? Point2{sign * avg.x / speed, sign * avg.y / speed} : Point2{};
@@ -413,10 +447,13 @@ void Tracker::Impl::measure() {
         a.predicted = t.predicted;
         a.radius = std::max(t.radius, 2.0);
         a.area = std::max(t.area, 4.0);
+        // A reversal lands up to twice the frame's motion from the prediction.
         a.gate = (t.initialised && t.state != TargetState::kLost)
-                     ? std::hypot(t.velocity.x, t.velocity.y) + 1.5 * a.radius + config.windowMargin +
+                     ? 2 * std::hypot(t.velocity.x, t.velocity.y) + 1.5 * a.radius + config.windowMargin +
                            t.unseen * (2.0 + 0.25 * t.radius)
                      : -1;  // not tracked: reacquire() decides
+        if (a.gate > 0 && (t.history.size() < 3 || !t.sizeKnown))
+            a.gate = std::max(a.gate, 0.5 * std::min(t.window.width, t.window.height));  // motion unknown
         a.collapsed = t.collapsed;
         a.collapsedAt = t.collapsedAt;
         a.expectedDirection = t.expectedDirection;

@@ -4,3 +4,7 @@ target_link_libraries(track_scenario_harness PUBLIC st::track st::render PRIVATE
 add_executable(track_scenario_report run_scenario_main.cpp)
 target_link_libraries(track_scenario_report PRIVATE track_scenario_harness stereotrack_build_flags)
 
+
+# The rules of paper 1 §4 and the tracker on hand-drawn frames (no OpenCV, no renderer).
+st_add_test(track_unit_test SOURCES rules_test.cpp tracker_test.cpp
+            DEPS st::track LABELS unit)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <map>
 
 #include "render/stereo_renderer.h"
@@ -71,6 +72,8 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
         // target as the lit side, so the intensity limits are left wide.
         TeachOptions teach;
         teach.valMargin = 160;
+        teach.hueMargin = 8;
+        teach.satMargin = 40;
         const std::vector<TeachResult> taught = teachFromClicks(images[size_t(cam)]->view(), clicks, {}, teach);
         TrackerConfig config = options.base;
         config.width = renderer.width();
@@ -78,6 +81,10 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
         config.segmenter.maxWidth = config.width;
         config.segmenter.maxHeight = config.height;
         config.segmenter.classes.clear();
+        // The vision stage's sub-pixel refinement assumes one colour inside the blob; on
+        // a shaded sphere the dark side's edge reads as background and the centroid
+        // moves ~1 px towards the light. The binary mask's centroid is unbiased here.
+        config.segmenter.refineCentroids = false;
         for (const TeachResult& r : taught) {
             ColourClass cc;
             cc.model = r.model;
@@ -103,18 +110,51 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
             if (!cr.tposeInitialised) tracker.initialiseAt(int(t), {ct.u, ct.v});
             naive.initialiseAt(int(t), {ct.u, ct.v});
         }
-        MetricsAccumulator mt(int(objectOf.size())), mn(int(objectOf.size()));
-        std::vector<TruthPoint> tp(objectOf.size());
+        const size_t nt = objectOf.size();
+        // Which objects share a target's colour class (merges among them matter).
+        std::vector<uint32_t> sameClass(nt, 0);
+        for (size_t t = 0; t < nt; ++t)
+            for (size_t o = 0; o < objects.size(); ++o)
+                if (o != size_t(objectOf[t]) && objects[o].colourClass == objects[size_t(objectOf[t])].colourClass)
+                    sameClass[t] |= 1u << o;
+        std::vector<std::vector<TruthPoint>> truthFrames;
+        std::vector<std::vector<Observation>> trackerFrames, naiveFrames;
+        std::vector<std::vector<double>> offX(nt), offY(nt);
         double windowPixels = 0;
         const char* trace = std::getenv("TRACK_TRACE");
+        Plane labelsLeft, labelsRight;
+        std::vector<double> sx(objects.size()), sy(objects.size()), sn(objects.size());
         for (int f = 0; f < scenario.frameCount; ++f) {
-            renderer.render(f, left, right, &truth);
-            for (size_t t = 0; t < objectOf.size(); ++t) {
-                const auto& ct = truth.objects[size_t(objectOf[t])].camera[size_t(cam)];
+            renderer.render(f, left, right, &truth, &labelsLeft, &labelsRight);
+            // Centroids of the ideal segmentation (what is visible of each object).
+            std::fill(sx.begin(), sx.end(), 0.0);
+            std::fill(sy.begin(), sy.end(), 0.0);
+            std::fill(sn.begin(), sn.end(), 0.0);
+            const PlaneView lv = (cam == 0 ? labelsLeft : labelsRight).view();
+            for (int y = 0; y < lv.height; ++y) {
+                const uint8_t* row = lv.row(y);
+                for (int x = 0; x < lv.width; ++x)
+                    if (row[x]) {
+                        sx[size_t(row[x] - 1)] += x;
+                        sy[size_t(row[x] - 1)] += y;
+                        sn[size_t(row[x] - 1)] += 1;
+                    }
+            }
+            std::vector<TruthPoint> tp(nt);
+            for (size_t t = 0; t < nt; ++t) {
+                const size_t o = size_t(objectOf[t]);
+                const auto& ct = truth.objects[o].camera[size_t(cam)];
                 tp[t].position = {ct.u, ct.v};
                 tp[t].radius = std::sqrt(ct.silhouettePx / M_PI);
                 tp[t].evaluated = ct.inImage && ct.visiblePx > 0;
-                tp[t].group = classOf[objects[size_t(objectOf[t])].colourClass];
+                tp[t].group = classOf[objects[o].colourClass];
+                // Alone and mostly visible: how far the visible region's centroid sits
+                // from the centre's projection (a box shows its top face, a leg hides
+                // part of a shoe). Not a tracking error; removed per target below.
+                if (ct.inImage && (ct.touches & sameClass[t]) == 0 && ct.visibleFraction() > 0.5 && sn[o] > 0) {
+                    offX[t].push_back(sx[o] / sn[o] - ct.u);
+                    offY[t].push_back(sy[o] / sn[o] - ct.v);
+                }
             }
             const uint64_t before = tracker.stats().windowPixels;
             const auto obs = tracker.update(images[size_t(cam)]->view());
@@ -129,8 +169,28 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
                                      o.position.x, o.position.y, int(o.state), int(o.merged), o.confidence,
                                      std::hypot(o.position.x - tp[size_t(o.id)].position.x,
                                                 o.position.y - tp[size_t(o.id)].position.y));
-            mt.add(tp, obs);
-            if (options.naive) mn.add(tp, naive.update(images[size_t(cam)]->view()));
+            truthFrames.push_back(tp);
+            trackerFrames.emplace_back(obs.begin(), obs.end());
+            if (options.naive) {
+                const auto n = naive.update(images[size_t(cam)]->view());
+                naiveFrames.emplace_back(n.begin(), n.end());
+            }
+        }
+        auto median = [](std::vector<double> v) {
+            if (v.empty()) return 0.0;
+            std::nth_element(v.begin(), v.begin() + ptrdiff_t(v.size() / 2), v.end());
+            return v[v.size() / 2];
+        };
+        cr.offset.resize(nt);
+        for (size_t t = 0; t < nt; ++t) cr.offset[t] = {median(offX[t]), median(offY[t])};
+        MetricsAccumulator mt{int(nt)}, mn{int(nt)};
+        for (size_t f = 0; f < truthFrames.size(); ++f) {
+            for (size_t t = 0; t < nt; ++t) {
+                truthFrames[f][t].position.x += cr.offset[t].x;
+                truthFrames[f][t].position.y += cr.offset[t].y;
+            }
+            mt.add(truthFrames[f], trackerFrames[f]);
+            if (options.naive) mn.add(truthFrames[f], naiveFrames[f]);
         }
         cr.tracker = mt.result();
         cr.naive = mn.result();
@@ -157,9 +217,9 @@ std::string describe(const ScenarioRun& run) {
             const TargetMetrics& m = cr.tracker.targets[t];
             const TargetMetrics& n = cr.naive.targets[t];
             std::snprintf(line, sizeof line,
-                          "    %-12s eval %3d within %3d mean %.2f max %.1f swaps %d lost %d reacq %d/%d | naive "
+                          "    %-12s offset %5.2f %5.2f eval %3d within %3d mean %.2f max %.1f swaps %d lost %d reacq %d/%d | naive "
                           "within %3d mean %.1f swaps %d\n",
-                          run.targetNames[t].c_str(), m.evaluatedFrames, m.withinTolerance, m.meanError, m.maxError,
+                          run.targetNames[t].c_str(), cr.offset[t].x, cr.offset[t].y, m.evaluatedFrames, m.withinTolerance, m.meanError, m.maxError,
                           m.swaps, m.framesLost, m.reacquisitions, m.worstReacquisition, n.withinTolerance,
                           n.meanError, n.swaps);
             s += line;

@@ -24,6 +24,9 @@ struct CameraRun {
     int64_t maxWindowArea = 0;       // largest per-target search window
     double meanWindowPixels = 0;     // segmented pixels per frame
     bool tposeInitialised = false;
+    // Per target: median offset of its visible region's centroid from its centre's
+    // projection while alone (added to the truth before scoring).
+    std::vector<Point2> offset;
 };
 
 struct ScenarioRun {

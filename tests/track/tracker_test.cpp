@@ -1,0 +1,245 @@
+// The tracker end to end on hand-drawn frames: merges, splits, cross / oppose, fast
+// motion with reversals, loss and re-acquisition, initialisation. Each rule's test has
+// the configuration without it beside it and shows what goes wrong there.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "synthetic.h"
+#include "track/tracker.h"
+
+namespace st::track {
+namespace {
+
+using testing::Disc;
+using testing::discConfig;
+using testing::drawDiscs;
+
+struct Outcome {
+    std::vector<double> maxError;  // per target, over frames where it is observable
+    int swaps = 0;                 // frames where a target is nearer the other's truth
+};
+
+TEST(MergeDetection, TargetPassingASameColouredDistractorStaysOnTarget) {
+    // The target (r 12) passes in front of a same-coloured ball: one blob, up to twice
+    // the area. Detected as a merge (area or extent jump), the target is found by its
+    // outline; without merge detection the blob's centroid is taken, pulled towards
+    // the distractor by up to half their distance.
+    for (bool rule : {true, false}) {
+        TrackerConfig c = discConfig(320, 240, 1);
+        if (!rule) c.mergeAreaRatio = 1e9;
+        Tracker tracker(c);
+        tracker.initialiseAt(0, {40, 60});
+        Image image(320, 240, PixelFormat::kRgb24);
+        double worst = 0;
+        int off = 0;
+        for (int f = 0; f < 40; ++f) {
+            const Disc target{40.0 + 3 * f, 60, 12}, distractor{100, 62, 12};
+            drawDiscs(image, {distractor, target});  // target drawn last: in front
+            const Observation o = tracker.update(image.view())[0];
+            const double e = std::hypot(o.position.x - target.x, o.position.y - target.y);
+            worst = std::max(worst, e);
+            off += e > 1.5;
+        }
+        if (rule) {
+            // Only where the two nearly coincide (centres < 4 px apart, the outlines
+            // within the matching's truncation) does the estimate drift, and boundedly.
+            EXPECT_LT(worst, 3.5);
+            EXPECT_LE(off, 4);
+        } else {
+            EXPECT_GT(worst, 5.0);
+            EXPECT_GE(off, 10);
+        }
+    }
+}
+
+TEST(Split, TwoTargetsTaughtInsideOneBlobAreSplitAtQuarterPoints) {
+    // Two targets clicked on two touching discs that form one blob: without outlines yet
+    // the paper's 1/4 - 3/4 split places them; the blob centroid would put both in the
+    // middle.
+    TrackerConfig c = discConfig(320, 240, 2);
+    Tracker tracker(c);
+    tracker.initialiseAt(0, {52, 50});
+    tracker.initialiseAt(1, {76, 50});
+    Image image(320, 240, PixelFormat::kRgb24);
+    drawDiscs(image, {{50, 50, 15}, {78, 50, 15}});  // overlapping by 2 px: one blob
+    const auto obs = tracker.update(image.view());
+    EXPECT_NEAR(obs[0].position.x, 50, 1.0);
+    EXPECT_NEAR(obs[1].position.x, 78, 1.0);
+    EXPECT_TRUE(obs[0].merged && obs[1].merged);
+}
+
+// Two equal discs meeting head on and stacking (the front one hides the other
+// completely), then either passing through (cross) or turning back (oppose).
+std::vector<Disc> encounter(int f, bool cross) {
+    const double m = 15;  // frame where they meet
+    double a;
+    if (cross) {
+        a = 40 + 4.0 * f;
+    } else {
+        const double u = (f - m) / m;  // decelerate into the meeting, accelerate back
+        a = 100 - 60 * u * u;
+    }
+    const double b = 200 - a;
+    return {{b, 60, 12}, {a, 60, 12}};  // drawn: B behind, A in front
+}
+
+Outcome runEncounter(bool cross, bool rule) {
+    TrackerConfig c = discConfig(200, 120, 2);
+    c.crossOppose = rule;
+    Tracker tracker(c);
+    const auto first = encounter(0, cross);
+    tracker.initialiseAt(0, {first[1].x, first[1].y});  // target 0 = A
+    tracker.initialiseAt(1, {first[0].x, first[0].y});  // target 1 = B
+    // Draw B first then A (A in front), report in target order.
+    Image image(200, 120, PixelFormat::kRgb24);
+    Outcome out;
+    out.maxError.assign(2, 0);
+    for (int f = 0; f < 31; ++f) {
+        const auto d = encounter(f, cross);
+        drawDiscs(image, d);
+        const auto obs = tracker.update(image.view());
+        const Disc truth[2] = {d[1], d[0]};
+        if (getenv("DBG"))
+            printf("f %d A %.1f B %.1f | 0: %.1f st %d m %d | 1: %.1f st %d m %d\n", f, truth[0].x, truth[1].x,
+                   obs[0].position.x, int(obs[0].state), int(obs[0].merged), obs[1].position.x, int(obs[1].state),
+                   int(obs[1].merged));
+        for (int i = 0; i < 2; ++i) {
+            const double sep = std::abs(truth[0].x - truth[1].x);
+            if (sep < 2 * truth[0].r) continue;  // not separate: identities not observable
+            const double e = std::hypot(obs[size_t(i)].position.x - truth[i].x, obs[size_t(i)].position.y - truth[i].y);
+            const double other = std::hypot(obs[size_t(i)].position.x - truth[1 - i].x,
+                                            obs[size_t(i)].position.y - truth[1 - i].y);
+            if (other < e) ++out.swaps;
+            out.maxError[size_t(i)] = std::max(out.maxError[size_t(i)], e);
+        }
+    }
+    return out;
+}
+
+TEST(CrossOrOppose, IdentitiesSurviveStackingBothWays) {
+    for (bool cross : {true, false}) {
+        const Outcome o = runEncounter(cross, true);
+        EXPECT_EQ(o.swaps, 0) << (cross ? "cross" : "oppose");
+        EXPECT_LT(o.maxError[0], 2.0) << (cross ? "cross" : "oppose");
+        EXPECT_LT(o.maxError[1], 2.0) << (cross ? "cross" : "oppose");
+    }
+}
+
+TEST(CrossOrOppose, WithoutTheRuleOneOfTheEncountersSwaps) {
+    const int swaps = runEncounter(true, false).swaps + runEncounter(false, false).swaps;
+    EXPECT_GT(swaps, 0);
+}
+
+TEST(FastMotion, ReversingAtSpeedIsFollowedWithSmallWindows) {
+    // 36 px/frame (3.1 m/s at 2 m, f = 700 px, 30 fps) bouncing between two walls with
+    // instantaneous reversals, on a VGA frame.
+    TrackerConfig c = discConfig(640, 480, 1);
+    Tracker tracker(c);
+    auto x = [](int f) {
+        const double p = std::fmod(36.0 * f + 7, 2 * 400.0);
+        return 120 + (p < 400 ? p : 800 - p);
+    };
+    tracker.initialiseAt(0, {x(0), 240});
+    Image image(640, 480, PixelFormat::kRgb24);
+    double worst = 0;
+    int64_t window = 0;
+    for (int f = 0; f < 60; ++f) {
+        drawDiscs(image, {{x(f), 240, 17}});
+        const Observation o = tracker.update(image.view())[0];
+        if (getenv("DBG")) printf("f %d x %.1f est %.1f %.1f st %d win %d %d %d %d\n", f, x(f), o.position.x, o.position.y, int(o.state), o.window.x, o.window.y, o.window.width, o.window.height);
+        ASSERT_NE(o.state, TargetState::kLost) << "frame " << f;
+        worst = std::max(worst, std::hypot(o.position.x - x(f), o.position.y - 240));
+        window = std::max(window, o.window.area());
+    }
+    EXPECT_LT(worst, 1.0);
+    EXPECT_LE(window, 640 * 480 / 16);
+    EXPECT_EQ(tracker.stats().fullFrameScans, 0u);
+}
+
+TEST(Reacquisition, LostTargetIsFoundAgainWithinThreeFramesAtABoundedScanRate) {
+    TrackerConfig c = discConfig(320, 240, 1);
+    c.maxPredictedFrames = 5;
+    c.reacquireEvery = 2;
+    Tracker tracker(c);
+    tracker.initialiseAt(0, {60, 60});
+    Image image(320, 240, PixelFormat::kRgb24);
+    int back = -1;
+    for (int f = 0; f < 60; ++f) {
+        const bool hidden = f >= 10 && f < 40;
+        drawDiscs(image, hidden ? std::vector<Disc>{} : std::vector<Disc>{{f < 10 ? 60.0 : 250.0, 180, 12}});
+        const Observation o = tracker.update(image.view())[0];
+        if (f == 30) {
+            EXPECT_EQ(o.state, TargetState::kLost);
+        }
+        if (f >= 40 && back < 0 && o.state == TargetState::kTracked &&
+            std::hypot(o.position.x - 250, o.position.y - 180) < 1)
+            back = f - 40;
+    }
+    EXPECT_GE(back, 0);
+    EXPECT_LE(back, 2);  // found in the frame of reappearing or within the next two
+    // Whole-frame scans only while lost (frames ~16..40), one every 2 frames.
+    EXPECT_LE(tracker.stats().fullFrameScans, 14u);
+    EXPECT_GE(tracker.stats().fullFrameScans, 8u);
+}
+
+TrackerConfig tposeConfig() {
+    TrackerConfig c = discConfig(320, 240, 0);
+    const BodyPart parts[] = {BodyPart::kHead, BodyPart::kLeftHand, BodyPart::kRightHand, BodyPart::kLeftFoot,
+                              BodyPart::kRightFoot};
+    for (BodyPart p : parts) {
+        TargetSpec s;
+        s.name = "part" + std::to_string(int(p));
+        s.part = p;
+        c.targets.push_back(s);
+    }
+    return c;
+}
+
+TEST(Initialisation, TPoseLabelsHeadHandsAndFeetByPosition) {
+    Tracker tracker(tposeConfig());
+    Image image(320, 240, PixelFormat::kRgb24);
+    const std::vector<Disc> body{{160, 40, 14}, {60, 80, 8}, {260, 82, 8}, {135, 210, 9}, {185, 212, 9}};
+    drawDiscs(image, body);
+    const auto obs = tracker.update(image.view());  // every target has a part: T-pose
+    ASSERT_EQ(obs.size(), 5u);
+    for (size_t i = 0; i < 5; ++i) {
+        EXPECT_EQ(obs[i].state, TargetState::kTracked);
+        EXPECT_NEAR(obs[i].position.x, body[i].x, 0.5) << i;
+        EXPECT_NEAR(obs[i].position.y, body[i].y, 0.5) << i;
+    }
+    // Not a T-pose (head below the hands' line is fine, head outside them is not).
+    Tracker other(tposeConfig());
+    drawDiscs(image, {{30, 40, 14}, {60, 80, 8}, {260, 82, 8}, {135, 210, 9}, {185, 212, 9}});
+    EXPECT_FALSE(other.initialiseFromTPose(image.view()));
+}
+
+TEST(Initialisation, ReinitialisationOnRequestRelabels) {
+    Tracker tracker(tposeConfig());
+    Image image(320, 240, PixelFormat::kRgb24);
+    drawDiscs(image, {{160, 40, 14}, {60, 80, 8}, {260, 82, 8}, {135, 210, 9}, {185, 212, 9}});
+    tracker.update(image.view());
+    // Hands teleport to each other's places (a wrong state); re-initialising fixes it.
+    drawDiscs(image, {{160, 40, 14}, {62, 80, 8}, {258, 82, 8}, {135, 210, 9}, {185, 212, 9}});
+    tracker.requestReinitialisation();
+    const auto obs = tracker.update(image.view());
+    EXPECT_NEAR(obs[1].position.x, 62, 0.5);
+    EXPECT_NEAR(obs[2].position.x, 258, 0.5);
+}
+
+TEST(Config, BadTargetClassIsRefusedByName) {
+    TrackerConfig c = discConfig(100, 100, 1);
+    c.targets[0].name = "left_hand";
+    c.targets[0].colourClass = 3;
+    try {
+        Tracker t(c);
+        FAIL();
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("left_hand"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("colourClass"), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace st::track
