@@ -60,6 +60,6 @@ Point2 predictVelocityAveraged(const MotionHistory& h, const MotionParams& p);
 // the last frame's velocity; halves are less noisy); `tolerance` is the fraction of
 // the older speed the newer may lose and still count as kept.
 enum class Encounter : uint8_t { kCross, kOppose };
-Encounter classifyEncounter(const MotionHistory& h, int k = 6, double tolerance = 0.25);
+Encounter classifyEncounter(const MotionHistory& h, int k = 6, double tolerance = 0.12);
 
 }  // namespace st::track

@@ -36,7 +36,8 @@ void FrameMask::add(const ClassMask& mask, const Rect& window) {
 }
 
 void collectEdges(const FrameMask& mask, int cls, const Rect& region, std::vector<EdgePoint>& out) {
-    const Rect c = intersect(region, mask.bounds());
+    // The frame's own border is where the view ends, not where the target does.
+    const Rect c = intersect(region, inflate(mask.bounds(), -1));
     for (int y = c.y; y < c.bottom(); ++y)
         for (int x = c.x; x < c.right(); ++x) {
             if (!mask.test(cls, x, y)) continue;

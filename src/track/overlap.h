@@ -39,7 +39,8 @@ struct EdgePoint {
     int16_t x = 0, y = 0;
 };
 
-// Pixels of class `cls` inside `region` with a 4-neighbour outside the class.
+// Pixels of class `cls` inside `region` with a 4-neighbour outside the class, except on
+// the frame's outermost rows and columns (a target cut by the frame has no edge there).
 void collectEdges(const FrameMask& mask, int cls, const Rect& region, std::vector<EdgePoint>& out);
 
 // Centroid and area of the class pixels in `region` within `radius` of `centre`, keeping

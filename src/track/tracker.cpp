@@ -18,6 +18,7 @@ struct TargetTrack {
     bool initialised = false;
     TargetState state = TargetState::kLost;
     Point2 pos, predicted, velocity;
+    Point2 reach;  // per axis: the largest motion of the last k frames
     MotionHistory history;
     double area = 0, radius = 0;
     double boxWidth = 0, boxHeight = 0;  // blob bounding box while isolated
@@ -87,9 +88,17 @@ struct Tracker::Impl {
         }
         // Search window: from the current position, the motion either way (a reversal
         // lands up to one frame's motion behind) plus the blob and a margin (§4.2, §6.1).
+        // The reach per axis is the largest motion of the last k frames, not only the
+        // prediction: a target braking hard at a wall may come straight back as fast.
+        t.reach = {std::abs(t.velocity.x), std::abs(t.velocity.y)};
+        for (int k = 0; k < config.averageFrames; ++k) {
+            const Point2 v = t.history.velocity(k);
+            t.reach.x = std::max(t.reach.x, std::abs(v.x));
+            t.reach.y = std::max(t.reach.y, std::abs(v.y));
+        }
         const double grow = t.unseen * (2.0 + 0.25 * t.radius);
-        double hx = std::abs(t.velocity.x) + 1.5 * t.radius + config.windowMargin + grow;
-        double hy = std::abs(t.velocity.y) + 1.5 * t.radius + config.windowMargin + grow;
+        double hx = t.reach.x + 1.5 * t.radius + config.windowMargin + grow;
+        double hy = t.reach.y + 1.5 * t.radius + config.windowMargin + grow;
         const double limit = double(maxWindowArea());
         if (t.history.size() < 3 || !t.sizeKnown) {
             // Motion not known yet (just initialised): the largest window allowed.
@@ -259,9 +268,20 @@ void Tracker::Impl::measureGroup(int j) {
         // taller (a same-coloured neighbour overlapping it mostly adds little area).
         const bool boxed = t.boxWidth <= 0 || config.mergeAreaRatio > 1e6 ||
                            (b.bbox.width <= t.boxWidth + 2.5 && b.bbox.height <= t.boxHeight + 2.5);
-        const bool sized = ratio <= config.mergeAreaRatio && ratio >= 1.0 / config.mergeAreaRatio && boxed;
+        // Cut by the frame's edge: the blob's centroid is off, the visible outline is not.
+        const Rect f = frameRect();
+        const bool inside = b.bbox.x > f.x && b.bbox.y > f.y && b.bbox.right() < f.right() && b.bbox.bottom() < f.bottom();
+        const bool sized =
+            ratio <= config.mergeAreaRatio && ratio >= config.partialAreaRatio && boxed && inside;
         if (!t.sizeKnown) t.area = double(b.area);
-        if (sized || !t.outline.valid() || !t.sizeKnown) {
+        // Smaller but showing its whole outline (moving away from the camera): alone.
+        bool whole = false;
+        if (!sized && ratio < 1 && boxed && inside && t.outline.valid()) {
+            edges.clear();
+            collectEdges(mask, b.cls, inflate(b.bbox, 1), edges);
+            whole = matchOutline(t.outline, edges, t.predicted, 6).support >= 0.85;
+        }
+        if (sized || whole || !t.outline.valid() || !t.sizeKnown) {
             t.sizeKnown = true;
             Point2 p{b.cx, b.cy};
             if (config.threeCentroid) p = threeCentroid(previous, mask, b.cls, b.bbox);
@@ -289,7 +309,8 @@ void Tracker::Impl::measureGroup(int j) {
     std::array<OutlineMatch, Associator::kMaxClusterTargets> match{};
     const size_t n = std::min(members.size(), match.size());
     auto rangeOf = [](const TargetTrack& t) {
-        return std::clamp(int(4 + 0.5 * std::hypot(t.velocity.x, t.velocity.y)), 4, 12);
+        // Wider the longer it has been hidden: the prediction drifts.
+        return std::clamp(int(4 + 0.5 * std::hypot(t.velocity.x, t.velocity.y) + 2 * t.unseen), 4, 16);
     };
     for (size_t a = 0; a < n; ++a) {
         const TargetTrack& t = targets[size_t(members[a])];
@@ -400,7 +421,13 @@ void Tracker::Impl::measureGroup(int j) {
             t.state = TargetState::kPredicted;
             t.confidence = 0.3f;
             t.merged = true;
-            t.unseen = 0;
+            // Hidden too long inside others: lost (whole-frame search), unless stacked on
+            // a found target, whose position it shares.
+            if (stackedOn[a] < 0 && ++t.unseen > config.maxPredictedFrames) {
+                t.state = TargetState::kLost;
+                t.confidence = 0;
+                t.collapsed = false;
+            }
         }
     }
     // Collapsed targets that are a radius apart again are followed by position.
@@ -423,17 +450,12 @@ void Tracker::Impl::measureGroup(int j) {
 // (oppose: it will turn back). Called before this frame's position is added.
 void Tracker::Impl::collapse(TargetTrack& t) {
     if (t.collapsed) return;
-    const Point2 avg = averageVelocity(t.history, config.averageFrames);
-    const double speed = std::hypot(avg.x, avg.y);
     // The newest estimate, taken as the targets were closing in on one coordinate, is
-    // the least reliable: the test looks at the frames before it.
+    // the least reliable: the test and the direction use the frames before it.
     const MotionHistory before = t.history.withoutNewest(1);
+    const Point2 avg = averageVelocity(before, config.encounterFrames);
+    const double speed = std::hypot(avg.x, avg.y);
     const double sign = classifyEncounter(before, config.encounterFrames) == Encounter::kCross ? 1.0 : -1.0;
-    if (getenv("TRACK_DEBUG")) {
-        fprintf(stderr, "  collapse %s sign %.0f hist", t.spec.name.c_str(), sign);
-        for (int i = 0; i < std::min(8, t.history.size()); ++i) fprintf(stderr, " %.1f", t.history.at(i).x);
-        fprintf(stderr, "\n");
-    }
     t.collapsed = true;
     t.collapsedAt = t.pos;
     t.expectedDirection = speed > 1e-6 ? Point2{sign * avg.x / speed, sign * avg.y / speed} : Point2{};
@@ -449,7 +471,8 @@ void Tracker::Impl::measure() {
         a.area = std::max(t.area, 4.0);
         // A reversal lands up to twice the frame's motion from the prediction.
         a.gate = (t.initialised && t.state != TargetState::kLost)
-                     ? 2 * std::hypot(t.velocity.x, t.velocity.y) + 1.5 * a.radius + config.windowMargin +
+                     ? std::hypot(t.velocity.x, t.velocity.y) + std::hypot(t.reach.x, t.reach.y) + 1.5 * a.radius +
+                           config.windowMargin +
                            t.unseen * (2.0 + 0.25 * t.radius)
                      : -1;  // not tracked: reacquire() decides
         if (a.gate > 0 && (t.history.size() < 3 || !t.sizeKnown))

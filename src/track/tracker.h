@@ -55,6 +55,9 @@ struct TrackerConfig {
     // Merge detection: a blob whose area exceeds this multiple of the target's expected
     // area holds more than the target (another target or a same-coloured distractor).
     double mergeAreaRatio = 1.3;
+    // A blob smaller than this fraction of the expected area is partly hidden (a prop,
+    // the frame's edge): the target is found by the outline it still shows.
+    double partialAreaRatio = 0.92;
     // Inside a merged blob a target counts as measured when at least this fraction of
     // its outline is matched by edge pixels no other target there explains.
     double minOwnSupport = 0.2;
