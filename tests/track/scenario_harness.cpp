@@ -24,6 +24,81 @@ BodyPart partOf(const std::string& name) {
 
 }  // namespace
 
+ScenarioTargets targetsOf(const render::Scenario& scenario) {
+    ScenarioTargets st;
+    const auto& objects = scenario.scene.objects;
+    for (size_t i = 0; i < objects.size(); ++i) {
+        if (objects[i].role != render::Role::kTarget) continue;
+        if (!st.classOf.count(objects[i].colourClass)) {
+            st.classOf[objects[i].colourClass] = int(st.classTarget.size());
+            st.classTarget.push_back(int(st.objectOf.size()));
+        }
+        st.objectOf.push_back(int(i));
+        st.names.push_back(objects[i].name);
+    }
+    return st;
+}
+
+TrackerConfig taughtConfig(const render::StereoRenderer& renderer, int cam, const TrackerConfig& base,
+                           std::vector<Point2>* firstPositions) {
+    const render::Scenario& scenario = renderer.scenario();
+    const ScenarioTargets st = targetsOf(scenario);
+    const auto& objects = scenario.scene.objects;
+    Image left, right;
+    render::FrameTruth truth;
+    renderer.render(0, left, right, &truth);
+    // Teach each class from a click on its most visible target in the first frame,
+    // against the other classes' clicks.
+    std::vector<std::pair<int, int>> clicks;
+    for (size_t c = 0; c < st.classTarget.size(); ++c) {
+        int bestObj = st.objectOf[size_t(st.classTarget[c])];
+        for (size_t t = 0; t < st.objectOf.size(); ++t) {
+            const int o = st.objectOf[t];
+            if (st.classOf.at(objects[size_t(o)].colourClass) != int(c)) continue;
+            if (truth.objects[size_t(o)].camera[size_t(cam)].visiblePx >
+                truth.objects[size_t(bestObj)].camera[size_t(cam)].visiblePx)
+                bestObj = o;
+        }
+        const auto& ct = truth.objects[size_t(bestObj)].camera[size_t(cam)];
+        clicks.push_back({int(std::lround(ct.u)), int(std::lround(ct.v))});
+    }
+    // Hue keys the classes (paper 1 §4.1): the shaded side of a target is as much the
+    // target as the lit side, so the intensity limits are left wide.
+    TeachOptions teach;
+    teach.valMargin = 160;
+    teach.hueMargin = 8;
+    teach.satMargin = 40;
+    const std::vector<TeachResult> taught = teachFromClicks((cam == 0 ? left : right).view(), clicks, {}, teach);
+    TrackerConfig config = base;
+    config.width = renderer.width();
+    config.height = renderer.height();
+    config.segmenter.maxWidth = config.width;
+    config.segmenter.maxHeight = config.height;
+    config.segmenter.classes.clear();
+    // The vision stage's sub-pixel refinement assumes one colour inside the blob; on a
+    // shaded sphere the dark side's edge reads as background and the centroid moves
+    // ~1 px towards the light. The binary mask's centroid is unbiased here.
+    config.segmenter.refineCentroids = false;
+    for (const TeachResult& r : taught) {
+        ColourClass cc;
+        cc.model = r.model;
+        cc.filter.minArea = 12;
+        config.segmenter.classes.push_back(cc);
+    }
+    config.targets.clear();
+    if (firstPositions) firstPositions->clear();
+    for (size_t t = 0; t < st.objectOf.size(); ++t) {
+        TargetSpec s;
+        s.name = st.names[t];
+        s.colourClass = st.classOf.at(objects[size_t(st.objectOf[t])].colourClass);
+        s.part = partOf(s.name);
+        config.targets.push_back(s);
+        const auto& ct = truth.objects[size_t(st.objectOf[t])].camera[size_t(cam)];
+        if (firstPositions) firstPositions->push_back({ct.u, ct.v});
+    }
+    return config;
+}
+
 ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
     render::ScenarioOptions so;
     so.frameCount = options.frameCount;
@@ -31,74 +106,20 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
     const render::StereoRenderer renderer(scenario);
     ScenarioRun run;
     run.scenario = name;
-
-    // Targets and their colour classes, in scene order.
-    std::vector<int> objectOf;
-    std::map<std::string, int> classOf;
-    std::vector<int> classTarget;  // per class: the target whose click teaches it
+    const ScenarioTargets targets = targetsOf(scenario);
+    const std::vector<int>& objectOf = targets.objectOf;
+    const std::map<std::string, int>& classOf = targets.classOf;
     const auto& objects = scenario.scene.objects;
-    for (size_t i = 0; i < objects.size(); ++i) {
-        if (objects[i].role != render::Role::kTarget) continue;
-        if (!classOf.count(objects[i].colourClass)) {
-            classOf[objects[i].colourClass] = int(classTarget.size());
-            classTarget.push_back(int(objectOf.size()));
-        }
-        objectOf.push_back(int(i));
-        run.targetNames.push_back(objects[i].name);
-    }
+    run.targetNames = targets.names;
     Image left, right;
     render::FrameTruth truth;
     renderer.render(0, left, right, &truth);
     std::array<Image*, 2> images{&left, &right};
 
     for (int cam = 0; cam < options.cameras; ++cam) {
-        // Teach each class from a click on its most visible target in the first frame,
-        // against the other classes' clicks.
-        std::vector<std::pair<int, int>> clicks;
-        for (size_t c = 0; c < classTarget.size(); ++c) {
-            int bestObj = objectOf[size_t(classTarget[c])];
-            for (size_t t = 0; t < objectOf.size(); ++t) {
-                const int o = objectOf[t];
-                if (classOf[objects[size_t(o)].colourClass] != int(c)) continue;
-                if (truth.objects[size_t(o)].camera[size_t(cam)].visiblePx >
-                    truth.objects[size_t(bestObj)].camera[size_t(cam)].visiblePx)
-                    bestObj = o;
-            }
-            const auto& ct = truth.objects[size_t(bestObj)].camera[size_t(cam)];
-            clicks.push_back({int(std::lround(ct.u)), int(std::lround(ct.v))});
-        }
-        renderer.render(0, left, right, nullptr);
-        // Hue keys the classes (paper 1 §4.1): the shaded side of a target is as much the
-        // target as the lit side, so the intensity limits are left wide.
-        TeachOptions teach;
-        teach.valMargin = 160;
-        teach.hueMargin = 8;
-        teach.satMargin = 40;
-        const std::vector<TeachResult> taught = teachFromClicks(images[size_t(cam)]->view(), clicks, {}, teach);
-        TrackerConfig config = options.base;
-        config.width = renderer.width();
-        config.height = renderer.height();
-        config.segmenter.maxWidth = config.width;
-        config.segmenter.maxHeight = config.height;
-        config.segmenter.classes.clear();
-        // The vision stage's sub-pixel refinement assumes one colour inside the blob; on
-        // a shaded sphere the dark side's edge reads as background and the centroid
-        // moves ~1 px towards the light. The binary mask's centroid is unbiased here.
-        config.segmenter.refineCentroids = false;
-        for (const TeachResult& r : taught) {
-            ColourClass cc;
-            cc.model = r.model;
-            cc.filter.minArea = 12;
-            config.segmenter.classes.push_back(cc);
-        }
-        config.targets.clear();
-        for (size_t t = 0; t < objectOf.size(); ++t) {
-            TargetSpec s;
-            s.name = run.targetNames[t];
-            s.colourClass = classOf[objects[size_t(objectOf[t])].colourClass];
-            s.part = partOf(s.name);
-            config.targets.push_back(s);
-        }
+        std::vector<Point2> first;
+        const TrackerConfig config = taughtConfig(renderer, cam, options.base, &first);
+        renderer.render(0, left, right, &truth);
         Tracker tracker(config);
         NaiveTracker naive(config);
         CameraRun cr;
@@ -106,9 +127,8 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
         // clicks (the first frame's projections).
         cr.tposeInitialised = tracker.initialiseFromTPose(images[size_t(cam)]->view());
         for (size_t t = 0; t < objectOf.size(); ++t) {
-            const auto& ct = truth.objects[size_t(objectOf[t])].camera[size_t(cam)];
-            if (!cr.tposeInitialised) tracker.initialiseAt(int(t), {ct.u, ct.v});
-            naive.initialiseAt(int(t), {ct.u, ct.v});
+            if (!cr.tposeInitialised) tracker.initialiseAt(int(t), first[t]);
+            naive.initialiseAt(int(t), first[t]);
         }
         const size_t nt = objectOf.size();
         // Which objects share a target's colour class (merges among them matter).
@@ -147,7 +167,7 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
                 tp[t].position = {ct.u, ct.v};
                 tp[t].radius = std::sqrt(ct.silhouettePx / M_PI);
                 tp[t].evaluated = ct.inImage && ct.visiblePx > 0;
-                tp[t].group = classOf[objects[o].colourClass];
+                tp[t].group = classOf.at(objects[o].colourClass);
                 // Alone and mostly visible: how far the visible region's centroid sits
                 // from the centre's projection (a box shows its top face, a leg hides
                 // part of a shoe). Not a tracking error; removed per target below.

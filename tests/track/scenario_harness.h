@@ -3,10 +3,12 @@
 // colours taught from clicks on the first frame as a user would, and scores both
 // against the renderer's exact ground truth.
 
+#include <map>
 #include <string>
 #include <vector>
 
 #include "render/scenario.h"
+#include "render/stereo_renderer.h"
 #include "track/metrics.h"
 #include "track/tracker.h"
 
@@ -36,6 +38,21 @@ struct ScenarioRun {
 };
 
 ScenarioRun runScenario(const std::string& name, const RunOptions& options = {});
+
+// The scenario's targets (scene order) and colour classes (order of first appearance).
+struct ScenarioTargets {
+    std::vector<int> objectOf;           // per target: scene object index
+    std::map<std::string, int> classOf;  // colour class name -> class index
+    std::vector<int> classTarget;        // per class: the first target of it
+    std::vector<std::string> names;
+};
+ScenarioTargets targetsOf(const render::Scenario& scenario);
+
+// A tracker configuration for camera `cam` of the rendered scenario: colour classes
+// taught from clicks on the first frame, one target per scene target (body parts by
+// name); `firstPositions` gets each target's projection in the first frame.
+TrackerConfig taughtConfig(const render::StereoRenderer& renderer, int cam, const TrackerConfig& base = {},
+                           std::vector<Point2>* firstPositions = nullptr);
 
 // One line per target and camera, for test logs and the docs' tables.
 std::string describe(const ScenarioRun& run);

@@ -1,0 +1,81 @@
+// The tracker and the naive nearest-blob baseline side by side on the renderer's
+// crossing / overlap / occlusion / fast-motion scenarios (left camera, colours taught
+// from clicks on the first frame). Prints the comparison table of docs/TRACKING.md.
+//
+// What is asserted: on every scenario the tracker has no more identity swaps and
+// more coverage than the baseline; the floors (zero swaps, >= 98 % of frames
+// within 2 px, re-acquisition <= 3 frames) on the scenarios where they hold today;
+// fast motion followed without loss in windows <= 1/16 of the frame. The scenarios
+// below the floors are listed in docs/TRACKING.md with the cause (not done).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "scenario_harness.h"
+
+namespace st::track::testing {
+namespace {
+
+struct Expect {
+    const char* scenario;
+    bool floors;          // the acceptance floors hold
+    double minCoverage;   // regression guard where they do not (measured - margin)
+    int maxSwaps;
+};
+
+// Measured 2026-12-15 (docs/TRACKING.md); guards sit a little below.
+constexpr Expect kScenarios[] = {
+    {"hands_clap_cross", true, 0.98, 0},
+    {"gripper_distractors", true, 0.98, 0},
+    {"occluder_pass", true, 0.98, 0},
+    {"tpose_hands_cross_face", false, 0.95, 1},
+    {"three_merge", false, 0.87, 2},
+    {"illumination_half", false, 0.89, 1},
+    {"hand_over_face", false, 0.86, 1},
+    {"feet_stepping", false, 0.65, 1},
+};
+
+TEST(ScenarioAccuracy, TrackerAgainstNaiveBaseline) {
+    std::string table =
+        "| scenario | tracker: frames all within 2 px | swaps | frames lost | worst re-acq. | naive: within 2 px | "
+        "swaps |\n|---|---|---|---|---|---|---|\n";
+    for (const Expect& e : kScenarios) {
+        const ScenarioRun run = runScenario(e.scenario);
+        ASSERT_EQ(run.cameras.size(), 1u);
+        const CameraRun& c = run.cameras[0];
+        std::printf("%s", describe(run).c_str());
+        char row[256];
+        std::snprintf(row, sizeof row, "| %s | %.1f %% | %d | %d | %d | %.1f %% | %d |\n", e.scenario,
+                      100 * c.tracker.coverage(), c.tracker.swaps, c.tracker.framesLost, c.tracker.worstReacquisition,
+                      100 * c.naive.coverage(), c.naive.swaps);
+        table += row;
+        EXPECT_GT(c.tracker.coverage(), c.naive.coverage()) << e.scenario;
+        EXPECT_LE(c.tracker.swaps, c.naive.swaps) << e.scenario;
+        EXPECT_GE(c.tracker.coverage(), e.minCoverage) << e.scenario;
+        EXPECT_LE(c.tracker.swaps, e.maxSwaps) << e.scenario;
+        if (e.floors) {
+            EXPECT_EQ(c.tracker.swaps, 0) << e.scenario;
+            EXPECT_GE(c.tracker.coverage(), 0.98) << e.scenario;
+            EXPECT_LE(c.tracker.worstReacquisition, 3) << e.scenario;
+        }
+        EXPECT_LE(c.maxWindowArea, 640 * 480 / 16) << e.scenario;
+    }
+    std::printf("\n%s", table.c_str());
+}
+
+TEST(ScenarioAccuracy, FastSwingsAreFollowedInSmallWindows) {
+    // 3.2 m/s at 2 m, 30 fps, with smooth and instantaneous reversals and a 90-degree
+    // turn at full speed.
+    const ScenarioRun run = runScenario("fast_swings");
+    const CameraRun& c = run.cameras[0];
+    std::printf("%s", describe(run).c_str());
+    EXPECT_EQ(c.tracker.framesLost, 0);
+    EXPECT_EQ(c.tracker.swaps, 0);
+    EXPECT_LE(c.maxWindowArea, 640 * 480 / 16);
+    // Within 2.5 px throughout: the motion blur of a 0.25-frame exposure at 37 px/frame
+    // limits the centroid as much for the baseline (same segmentation).
+    for (size_t t = 0; t < run.targetNames.size(); ++t) EXPECT_LT(c.tracker.targets[t].maxError, 3.0) << t;
+}
+
+}  // namespace
+}  // namespace st::track::testing
