@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <cstdio>
-#include <cstdlib>
 
 #include "track/association.h"
 #include "track/motion_model.h"
@@ -394,13 +392,6 @@ void Tracker::Impl::measureGroup(int j) {
                 if (sa > sc) std::swap(match[a], match[c]);
             }
     }
-    if (getenv("TRACK_DEBUG"))
-        for (size_t a = 0; a < n; ++a) {
-            const TargetTrack& t = targets[size_t(members[a])];
-            fprintf(stderr, "  frame %lld blob %d area %lld: %s pred %.1f %.1f match %.1f %.1f support %.2f own %.2f stacked %d coll %d dir %.2f %.2f\n",
-                    (long long)frameIndex, j, (long long)b.area, t.spec.name.c_str(), t.predicted.x, t.predicted.y, match[a].centre.x,
-                    match[a].centre.y, match[a].support, own[a], stackedOn[a], int(t.collapsed), t.expectedDirection.x, t.expectedDirection.y);
-        }
     for (size_t a = 0; a < n; ++a) {
         TargetTrack& t = targets[size_t(members[a])];
         if (t.outline.valid() && done[a] && n > 1) {

@@ -101,10 +101,6 @@ Outcome runEncounter(bool cross, bool rule) {
         drawDiscs(image, d);
         const auto obs = tracker.update(image.view());
         const Disc truth[2] = {d[1], d[0]};
-        if (getenv("DBG"))
-            printf("f %d A %.1f B %.1f | 0: %.1f st %d m %d | 1: %.1f st %d m %d\n", f, truth[0].x, truth[1].x,
-                   obs[0].position.x, int(obs[0].state), int(obs[0].merged), obs[1].position.x, int(obs[1].state),
-                   int(obs[1].merged));
         for (int i = 0; i < 2; ++i) {
             const double sep = std::abs(truth[0].x - truth[1].x);
             if (sep < 2 * truth[0].r) continue;  // not separate: identities not observable
@@ -148,7 +144,6 @@ TEST(FastMotion, ReversingAtSpeedIsFollowedWithSmallWindows) {
     for (int f = 0; f < 60; ++f) {
         drawDiscs(image, {{x(f), 240, 17}});
         const Observation o = tracker.update(image.view())[0];
-        if (getenv("DBG")) printf("f %d x %.1f est %.1f %.1f st %d win %d %d %d %d\n", f, x(f), o.position.x, o.position.y, int(o.state), o.window.x, o.window.y, o.window.width, o.window.height);
         ASSERT_NE(o.state, TargetState::kLost) << "frame " << f;
         worst = std::max(worst, std::hypot(o.position.x - x(f), o.position.y - 240));
         window = std::max(window, o.window.area());
