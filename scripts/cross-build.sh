@@ -10,7 +10,9 @@ shift
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 build=build/$preset
-cmake --preset "$preset" -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache >/dev/null
+# Without debug info: a third of the compile time, and nothing here reads it.
+cmake --preset "$preset" -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG" >/dev/null
 
 # The executables of the unit-labelled tests, as build-tree paths ninja can build.
 mapfile -t targets < <(ctest --test-dir "$build" -L unit --show-only=json-v1 |
