@@ -15,19 +15,7 @@ cmake --preset "$preset" -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG" >/dev/null
 
 # The executables of the unit-labelled tests, as build-tree paths ninja can build.
-mapfile -t targets < <(ctest --test-dir "$build" -L unit --show-only=json-v1 |
-  /usr/bin/python3 -c '
-import json, os, sys
-build = os.path.realpath(sys.argv[1])
-seen = set()
-for test in json.load(sys.stdin)["tests"]:
-    for arg in test.get("command", []):
-        path = os.path.realpath(arg)
-        if path.startswith(build + os.sep) and path not in seen:
-            seen.add(path)
-            print(os.path.relpath(path, build))
-            break
-' "$build")
+mapfile -t targets < <(scripts/test-targets.sh "$build" unit)
 for program in stereotrackd stereotrack "$@"; do
   # programs that do not exist yet (stages still landing) are skipped
   if ninja -C "$build" -t query "$program" >/dev/null 2>&1; then

@@ -2,6 +2,10 @@
 # They are built with the tests but never run as tests: numbers come from running them
 # by hand on a quiet machine (docs/PERFORMANCE.md gives each command). A smoke run
 # with a tiny --benchmark_min_time keeps them from rotting (label "bench").
+option(STEREOTRACK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+if(NOT STEREOTRACK_BUILD_BENCHMARKS)
+  return()  # e.g. sanitizer builds, whose timings mean nothing
+endif()
 if(NOT benchmark_FOUND)
   message(STATUS "Google Benchmark not found: benchmarks are not built")
   return()
