@@ -192,7 +192,16 @@ CameraConfig readCamera(Section& s) {
     c.cpu = int(s.integer("cpu", -1, -1, 1023));
     c.frames = s.integer("frames", 0, 0, INT64_MAX);
     c.loop = s.boolean("loop", false);
-    s.finish({"name", "source", "device", "width", "height", "format", "fps", "buffers", "cpu", "frames", "loop"});
+    if (const toml::node* n = s.find("pattern"); n && c.kind != CameraKind::kReplay)
+        s.fail(n->source(), s.keyPath("pattern"), "only replay cameras take a file name pattern");
+    c.pattern = s.string("pattern", "");
+    c.preload = s.boolean("preload", false);
+    c.discs = int(s.integer("discs", 5, 1, 8));
+    if (const toml::node* n = s.find("realtime"); n && c.kind != CameraKind::kReplay && c.kind != CameraKind::kTestPattern)
+        s.fail(n->source(), s.keyPath("realtime"), "only replay and test-pattern cameras can run unpaced");
+    c.paced = s.boolean("realtime", true);
+    s.finish({"name", "source", "device", "width", "height", "format", "fps", "buffers", "cpu", "frames", "loop",
+              "pattern", "preload", "discs", "realtime"});
     return c;
 }
 
@@ -349,7 +358,8 @@ std::vector<std::string> restartNeeded(const Config& a, const Config& b) {
         const CameraConfig &x = a.cameras[i], &y = b.cameras[i];
         if (x.name != y.name || x.kind != y.kind || x.device != y.device || x.width != y.width ||
             x.height != y.height || x.format != y.format || x.fps != y.fps ||
-            x.buffers != y.buffers || x.cpu != y.cpu || x.frames != y.frames || x.loop != y.loop)
+            x.buffers != y.buffers || x.cpu != y.cpu || x.frames != y.frames || x.loop != y.loop ||
+            x.pattern != y.pattern || x.preload != y.preload || x.discs != y.discs || x.paced != y.paced)
             why.push_back("camera[" + std::to_string(i) + "]");
     }
     if (a.calibrationFile != b.calibrationFile) why.push_back("calibration");

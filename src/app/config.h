@@ -30,6 +30,12 @@ struct CameraConfig {
     int cpu = -1;       // CPU the capture thread is pinned to; -1: any
     int64_t frames = 0; // test-pattern and replay: frames to deliver, 0 = endless
     bool loop = false;  // replay: start over at the end
+    std::string pattern;  // replay folders: file name wildcard, e.g. "left_*.png"
+    bool preload = false; // replay: decode every frame at start (no file I/O per frame)
+    // realtime: replay and test pattern hand frames over at their frame rate; false: as
+    // fast as processing takes them, every frame (the CLI's replay, soak tests).
+    bool paced = true;
+    int discs = 5;        // test pattern: coloured discs rendered
 };
 
 // How a target's colour model is taught: from an RGB sample, from the pixel at a click

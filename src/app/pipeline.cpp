@@ -3,14 +3,27 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <cstring>
 #include <pthread.h>
+#include <fcntl.h>
 #include <sched.h>
+#include <unistd.h>
 
 #include "app/log.h"
 #include "core/clock.h"
 
 namespace st {
+
+namespace {
+PairingConfig pairingConfig(const PipelineOptions& options) {
+    PairingConfig c;
+    c.mode = PairingMode::kAuto;
+    c.toleranceNs = options.pairToleranceNs;
+    c.queueDepth = std::clamp(options.pairerDepth, 1, StereoPairer::kMaxQueueDepth);
+    return c;
+}
+}  // namespace
 
 Pipeline::Pipeline(const PipelineOptions& options,
                    std::array<std::unique_ptr<FrameSource>, 2> sources,
@@ -20,6 +33,7 @@ Pipeline::Pipeline(const PipelineOptions& options,
       processor_(std::move(processor)),
       sinks_(std::move(sinks)),
       toOutput_(size_t(options.outputQueueDepth)),
+      pairer_(pairingConfig(options), [this](StereoSide side, const Frame& f) { giveBack(int(side), f); }),
       sinkWritten_(std::make_unique<std::atomic<uint64_t>[]>(sinks_.size() + 1)),
       sinkErrors_(std::make_unique<std::atomic<uint64_t>[]>(sinks_.size() + 1)) {
     for (int i = 0; i < 2; ++i) cameras_[i] = std::make_unique<Camera>(std::move(sources[i]), options.queueDepth);
@@ -109,16 +123,24 @@ void Pipeline::captureLoop(int side) {
     Camera& cam = *cameras_[side];
     applyThreadSettings(side == 0 ? "st-capture-l" : "st-capture-r", options_.captureCpu[side]);
     Frame frame;
+    // Lossless replay: never more frames out than processing can hold, so the source
+    // always has a buffer for the next one and drops nothing.
+    const int maxOutstanding = options_.queueDepth + options_.pairerDepth;
+    int outstanding = 0;
     while (!stopRequested_.load(std::memory_order_relaxed)) {
         Frame done;
-        while (cam.returned.pop(done)) cam.source->release(done);
+        while (cam.returned.pop(done)) {
+            cam.source->release(done);
+            --outstanding;
+        }
         if (!cam.running.load(std::memory_order_relaxed)) {
             // end of a finite stream: keep releasing returned frames until stopped
             struct timespec ts{0, 2'000'000};
             nanosleep(&ts, nullptr);
             continue;
         }
-        if (options_.lossless && cam.toProcessing.size() >= cam.toProcessing.capacity()) {
+        if (options_.lossless &&
+            (outstanding >= maxOutstanding || cam.toProcessing.size() >= cam.toProcessing.capacity())) {
             struct timespec ts{0, 20'000};
             nanosleep(&ts, nullptr);
             continue;
@@ -127,7 +149,11 @@ void Pipeline::captureLoop(int side) {
         if (r == 0) {
             if (frame.handoverNs == 0) frame.handoverNs = monotonicNs();
             cam.deviceLost.store(false, std::memory_order_relaxed);
-            if (auto dropped = cam.toProcessing.push(frame)) cam.source->release(*dropped);
+            ++outstanding;
+            if (auto dropped = cam.toProcessing.push(frame)) {
+                cam.source->release(*dropped);
+                --outstanding;
+            }
             wake(processingWake_);
         } else if (r == -EPIPE) {
             cam.running.store(false, std::memory_order_release);
@@ -152,92 +178,88 @@ void Pipeline::giveBack(int side, const Frame& frame) {
         ST_LOG_ERROR("internal: frame return queue overflow");
 }
 
-// Processing thread: pairs frames by nearest timestamp and runs the processor. A frame
-// waits for its partner only until a newer frame of its own side arrives or the other
-// side's newest frame is more than the tolerance past it.
+// Processing thread: the StereoPairer matches the two cameras' frames (by trigger
+// count where both carry one, else by nearest timestamp) and the processor turns each
+// pair into poses. Live, only the newest pair is processed and older ones are skipped
+// (latency beats completeness); lossless replay processes every pair and never lets a
+// side run so far ahead that the pairer would have to give its frames up.
 void Pipeline::processingLoop() {
     applyThreadSettings("st-process", options_.processingCpu);
-    std::array<Frame, 2> pending;
-    std::array<bool, 2> has{false, false};
     PoseBatch batch;
     uint64_t sequence = 0;
+    std::array<bool, 2> endSignalled{false, false};
     uint32_t seen = processingWake_.load(std::memory_order_acquire);
+    StereoPair pair, newer;
     while (!stopRequested_.load(std::memory_order_relaxed)) {
         if (PairProcessor* p = pendingProcessor_.exchange(nullptr)) {
             delete retiredProcessor_.exchange(processor_.release());
             processor_.reset(p);
         }
         bool progress = false;
-        // A side's next frame is taken only once its pending one is paired or given
-        // up, so nothing is skipped in lossless replay; live, the queue meanwhile
-        // keeps the newest frames.
         for (int side = 0; side < 2; ++side) {
-            if (has[side] || !cameras_[side]->toProcessing.pop(pending[side])) continue;
-            progress = true;
-            has[side] = true;
-        }
-        if (has[0] && has[1]) {
-            const int64_t skew = pending[1].timestampNs - pending[0].timestampNs;
-            if (std::llabs(skew) <= options_.pairToleranceNs) {
-                const int64_t t0 = monotonicNs();
-                batch.count = 0;
-                batch.pairSequence = sequence++;
-                batch.leftSequence = pending[0].sequence;
-                batch.rightSequence = pending[1].sequence;
-                batch.timestampNs = pending[0].timestampNs;
-                batch.handoverNs = std::min(pending[0].handoverNs, pending[1].handoverNs);
-                if (processor_) processor_->process(pending[0], pending[1], batch);
-                batch.processedNs = monotonicNs();
-                processTime_.record(batch.processedNs - t0);
-                pairs_.fetch_add(1, std::memory_order_relaxed);
-                while (options_.lossless && toOutput_.size() >= toOutput_.capacity() &&
-                       !stopRequested_.load(std::memory_order_relaxed)) {
-                    struct timespec ts{0, 20'000};
-                    nanosleep(&ts, nullptr);
-                }
-                (void)toOutput_.push(batch);  // a dropped batch is counted by the queue
-                wake(outputWake_);
-                for (int side = 0; side < 2; ++side) {
-                    giveBack(side, pending[side]);
-                    has[side] = false;
-                }
-            } else {
-                const int older = skew > 0 ? 0 : 1;  // the older frame can no longer pair
-                giveBack(older, pending[older]);
-                has[older] = false;
-                unpaired_.fetch_add(1, std::memory_order_relaxed);
+            const auto s = StereoSide(side);
+            Frame f;
+            // lossless: a pair is taken before the next frame may form another, and a
+            // side never queues more than the pairer holds
+            while ((!options_.lossless ||
+                    (pairer_.queued(s) < pairer_.config().queueDepth && pairer_.pendingPairs() == 0)) &&
+                   cameras_[side]->toProcessing.pop(f)) {
+                pairer_.push(s, f);
+                progress = true;
+            }
+            if (!endSignalled[size_t(side)] && !cameras_[side]->running.load(std::memory_order_acquire) &&
+                cameras_[side]->toProcessing.size() == 0) {
+                pairer_.endOfStream(s);
+                endSignalled[size_t(side)] = true;
                 progress = true;
             }
         }
-        const bool ended = !cameras_[0]->running.load(std::memory_order_acquire) &&
-                           !cameras_[1]->running.load(std::memory_order_acquire);
-        if (!progress && ended) {
-            // Both inputs are over: a side whose partner has nothing left can never pair
-            // again, so its pending and queued frames go back unpaired.
-            for (int side = 0; side < 2; ++side) {
-                const int other = 1 - side;
-                if (has[other] || cameras_[other]->toProcessing.size() > 0) continue;
-                Frame f;
-                if (has[side]) {
-                    giveBack(side, pending[side]);
-                    has[side] = false;
-                    unpaired_.fetch_add(1, std::memory_order_relaxed);
-                }
-                while (cameras_[side]->toProcessing.pop(f)) {
-                    giveBack(side, f);
-                    unpaired_.fetch_add(1, std::memory_order_relaxed);
+        while (pairer_.popPair(pair)) {
+            progress = true;
+            if (!options_.lossless) {
+                while (pairer_.popPair(newer)) {
+                    giveBack(0, pair.left);
+                    giveBack(1, pair.right);
+                    pairsSkipped_.fetch_add(1, std::memory_order_relaxed);
+                    pair = newer;
                 }
             }
-            if (!has[0] && !has[1] && cameras_[0]->toProcessing.size() == 0 &&
-                cameras_[1]->toProcessing.size() == 0 &&
-                !processingDone_.exchange(true, std::memory_order_acq_rel))
-                wake(outputWake_);
+            const int64_t t0 = monotonicNs();
+            batch.count = 0;
+            batch.pairSequence = sequence++;
+            batch.leftSequence = pair.left.sequence;
+            batch.rightSequence = pair.right.sequence;
+            batch.timestampNs = pair.left.timestampNs;
+            batch.handoverNs = std::min(pair.left.handoverNs, pair.right.handoverNs);
+            if (processor_) processor_->process(pair.left, pair.right, batch);
+            batch.processedNs = monotonicNs();
+            processTime_.record(batch.processedNs - t0);
+            pairs_.fetch_add(1, std::memory_order_relaxed);
+            while (options_.lossless && toOutput_.size() >= toOutput_.capacity() &&
+                   !stopRequested_.load(std::memory_order_relaxed)) {
+                struct timespec ts{0, 20'000};
+                nanosleep(&ts, nullptr);
+            }
+            (void)toOutput_.push(batch);  // a dropped batch is counted by the queue
+            wake(outputWake_);
+            giveBack(0, pair.left);
+            giveBack(1, pair.right);
+        }
+        const PairingCounters& pc = pairer_.counters();
+        unpaired_.store(pc.unpaired[0] + pc.unpaired[1], std::memory_order_relaxed);
+        pairsDropped_.store(pc.pairsDropped, std::memory_order_relaxed);
+        if (endSignalled[0] && endSignalled[1] && pairer_.pendingPairs() == 0 &&
+            !processingDone_.load(std::memory_order_relaxed)) {
+            pairer_.flush();  // both inputs are over: what still waits can never pair
+            unpaired_.store(pc.unpaired[0] + pc.unpaired[1], std::memory_order_relaxed);
+            pairsDropped_.store(pc.pairsDropped, std::memory_order_relaxed);
+            processingDone_.store(true, std::memory_order_release);
+            wake(outputWake_);
         }
         if (!progress) sleepUntilWoken(processingWake_, seen);
         seen = processingWake_.load(std::memory_order_acquire);
     }
-    for (int side = 0; side < 2; ++side)
-        if (has[side]) giveBack(side, pending[side]);
+    pairer_.flush();
 }
 
 void Pipeline::outputLoop() {
@@ -281,6 +303,7 @@ PipelineStats Pipeline::stats() const {
     }
     s.pairs = pairs_.load(std::memory_order_relaxed);
     s.unpaired = unpaired_.load(std::memory_order_relaxed);
+    s.pairsSkipped = pairsSkipped_.load(std::memory_order_relaxed) + pairsDropped_.load(std::memory_order_relaxed);
     s.outputQueueDrops = toOutput_.drops();
     s.batchesOut = batchesOut_.load(std::memory_order_relaxed);
     s.outputErrors = outputErrors_.load(std::memory_order_relaxed);
@@ -292,9 +315,25 @@ PipelineStats Pipeline::stats() const {
     s.latencyP99Ns = latency_.quantileNs(0.99);
     s.latencyMaxNs = latency_.maxNs();
     s.latencySamples = latency_.count();
+    s.residentKib = residentKib();
     s.processP50Ns = processTime_.quantileNs(0.5);
     s.processP99Ns = processTime_.quantileNs(0.99);
     return s;
+}
+
+int64_t residentKib() {
+    // /proc/self/statm: size resident shared ... in pages; read with plain syscalls so a
+    // status dump allocates nothing beyond its string
+    const int fd = open("/proc/self/statm", O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return -1;
+    char buf[128];
+    const ssize_t n = read(fd, buf, sizeof buf - 1);
+    close(fd);
+    if (n <= 0) return -1;
+    buf[n] = 0;
+    long long size = 0, resident = 0;
+    if (sscanf(buf, "%lld %lld", &size, &resident) != 2) return -1;
+    return resident * (sysconf(_SC_PAGESIZE) / 1024);
 }
 
 namespace {
@@ -325,14 +364,14 @@ std::string statusJson(const PipelineStats& s, double fps) {
     std::string out;
     char buf[512];
     snprintf(buf, sizeof buf, "{\"fps\":%.2f,\"pairs\":%llu,\"unpaired\":%llu,\"batches_out\":%llu,"
-             "\"output_queue_drops\":%llu,\"output_errors\":%llu,"
+             "\"pairs_skipped\":%llu,\"output_queue_drops\":%llu,\"output_errors\":%llu,"
              "\"latency_us\":{\"p50\":%.1f,\"p99\":%.1f,\"max\":%.1f,\"samples\":%llu},"
-             "\"process_us\":{\"p50\":%.1f,\"p99\":%.1f},\"cameras\":[",
+             "\"process_us\":{\"p50\":%.1f,\"p99\":%.1f},\"rss_kib\":%lld,\"cameras\":[",
              fps, (unsigned long long)s.pairs, (unsigned long long)s.unpaired,
-             (unsigned long long)s.batchesOut, (unsigned long long)s.outputQueueDrops,
+             (unsigned long long)s.batchesOut, (unsigned long long)s.pairsSkipped, (unsigned long long)s.outputQueueDrops,
              (unsigned long long)s.outputErrors, double(s.latencyP50Ns) / 1e3,
              double(s.latencyP99Ns) / 1e3, double(s.latencyMaxNs) / 1e3,
-             (unsigned long long)s.latencySamples, double(s.processP50Ns) / 1e3, double(s.processP99Ns) / 1e3);
+             (unsigned long long)s.latencySamples, double(s.processP50Ns) / 1e3, double(s.processP99Ns) / 1e3, (long long)s.residentKib);
     out += buf;
     for (int i = 0; i < 2; ++i) {
         const CameraStats& c = s.cameras[i];

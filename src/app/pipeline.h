@@ -12,6 +12,7 @@
 #include "app/latency_histogram.h"
 #include "app/pose.h"
 #include "capture/frame_source.h"
+#include "capture/stereo_pairer.h"
 
 namespace st {
 
@@ -36,6 +37,10 @@ public:
 
 struct PipelineOptions {
     int queueDepth = 2;                  // frames per camera between capture and processing
+    // Frames per camera the pairer holds while they wait for a partner. Together with
+    // queueDepth and the frame being processed they must leave the camera a buffer to
+    // fill, or the driver starves (pipelineOptions() derives it from the buffer count).
+    int pairerDepth = 1;
     int outputQueueDepth = 8;            // pose batches between processing and output
     int realtimePriority = 0;            // SCHED_FIFO priority for all pipeline threads; 0 off
     std::array<int, 2> captureCpu{-1, -1};
@@ -60,6 +65,7 @@ struct PipelineStats {
     std::array<CameraStats, 2> cameras;
     uint64_t pairs = 0;            // pairs processed
     uint64_t unpaired = 0;         // frames given back without a partner
+    uint64_t pairsSkipped = 0;     // live: older pairs skipped for a newer one
     uint64_t outputQueueDrops = 0; // batches dropped because the output thread lagged
     uint64_t batchesOut = 0;       // batches written to every sink
     uint64_t outputErrors = 0;
@@ -73,7 +79,11 @@ struct PipelineStats {
     int64_t latencyP50Ns = 0, latencyP99Ns = 0, latencyMaxNs = 0;
     int64_t processP50Ns = 0, processP99Ns = 0;
     uint64_t latencySamples = 0;
+    int64_t residentKib = -1;      // the process's resident set (/proc/self/statm)
 };
+
+// The process's resident set in KiB, -1 if /proc is not there.
+int64_t residentKib();
 
 // The daemon's threads: one capture thread per camera, one processing thread (pairing
 // and the PairProcessor) and one output thread (all sinks), joined by DropOldestQueues
@@ -81,6 +91,7 @@ struct PipelineStats {
 // camera's thread to be released, so each FrameSource is used by one thread only.
 class Pipeline {
 public:
+
     Pipeline(const PipelineOptions& options, std::array<std::unique_ptr<FrameSource>, 2> sources,
              std::unique_ptr<PairProcessor> processor, std::vector<std::unique_ptr<PoseSink>> sinks);
     ~Pipeline();
@@ -100,6 +111,7 @@ public:
 
     PipelineStats stats() const;
     const LatencyHistogram& latency() const { return latency_; }
+    const FrameSource& source(int side) const { return *cameras_[size_t(side)]->source; }
 
 private:
     struct Camera {
@@ -128,6 +140,7 @@ private:
     std::atomic<PairProcessor*> retiredProcessor_{nullptr};
     std::vector<std::unique_ptr<PoseSink>> sinks_;
     DropOldestQueue<PoseBatch> toOutput_;
+    StereoPairer pairer_;  // processing thread only
 
     std::thread processingThread_;
     std::thread outputThread_;
@@ -138,7 +151,7 @@ private:
     std::atomic<bool> finished_{false};
     bool started_ = false;
 
-    std::atomic<uint64_t> pairs_{0}, unpaired_{0}, batchesOut_{0}, outputErrors_{0};
+    std::atomic<uint64_t> pairs_{0}, unpaired_{0}, pairsSkipped_{0}, pairsDropped_{0}, batchesOut_{0}, outputErrors_{0};
     std::atomic<int64_t> lastOutputNs_{0};
     std::unique_ptr<std::atomic<uint64_t>[]> sinkWritten_, sinkErrors_;
     LatencyHistogram latency_;

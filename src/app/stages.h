@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 
@@ -13,7 +14,9 @@ namespace st {
 // the PairProcessor (vision -> track -> stereo), and the output sinks.
 // Each returns nullptr and sets `error` (naming the config key) when the part cannot be
 // made, so the daemon refuses to start rather than running wrong.
-std::unique_ptr<FrameSource> makeSource(const Config& config, int side, std::string& error);
+std::array<std::unique_ptr<FrameSource>, 2> makeSources(const Config& config, std::string& error);
+// Why a source's start() failed, in its own words (replay: the file; V4L2: the driver).
+std::string startError(const FrameSource& source);
 std::unique_ptr<PairProcessor> makeProcessor(const Config& config, std::string& error);
 std::vector<std::unique_ptr<PoseSink>> makeSinks(const Config& config, std::string& error);
 

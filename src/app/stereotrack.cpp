@@ -10,7 +10,14 @@
 #include <unistd.h>
 #include <vector>
 
+#include <atomic>
+#include <fcntl.h>
+#include <filesystem>
+#include <poll.h>
+
 #include "app/config.h"
+#include "app/link_sinks.h"
+#include "capture/netpbm.h"
 #include "app/log.h"
 #include "app/stages.h"
 #include "app/test_pattern_source.h"
@@ -95,8 +102,10 @@ st::Config demoConfig(long long frames, int targets, int fps = 0) {
         st::CameraConfig& cam = c.cameras[size_t(side)];
         cam.name = side == 0 ? "left" : "right";
         cam.kind = st::CameraKind::kTestPattern;
-        cam.fps = fps;
+        cam.fps = fps > 0 ? fps : 30;
+        cam.paced = fps > 0;
         cam.frames = frames;
+        cam.discs = std::clamp(targets, 1, 8);
     }
     static const char* const kNames[] = {"red", "green", "blue", "yellow", "magenta", "cyan", "orange", "brown"};
     for (int i = 0; i < targets; ++i) {
@@ -113,13 +122,10 @@ st::Config demoConfig(long long frames, int targets, int fps = 0) {
 int runToEnd(const st::Config& config, std::vector<std::unique_ptr<st::PoseSink>> sinks,
              long long expectedPairs, bool progress, bool summary, bool lossless = true) {
     std::string error;
-    std::array<std::unique_ptr<st::FrameSource>, 2> sources;
-    for (int side = 0; side < 2; ++side) {
-        sources[size_t(side)] = st::makeSource(config, side, error);
-        if (!sources[size_t(side)]) {
-            fprintf(stderr, "stereotrack: %s\n", error.c_str());
-            return 1;
-        }
+    auto sources = st::makeSources(config, error);
+    if (!sources[0]) {
+        fprintf(stderr, "stereotrack: %s\n", error.c_str());
+        return 1;
     }
     auto processor = st::makeProcessor(config, error);
     if (!processor) {
@@ -130,6 +136,9 @@ int runToEnd(const st::Config& config, std::vector<std::unique_ptr<st::PoseSink>
     options.lossless = lossless;
     st::Pipeline pipeline(options, std::move(sources), std::move(processor), std::move(sinks));
     if (const int r = pipeline.start(); r < 0) {
+        for (int side = 0; side < 2; ++side)
+            if (const std::string why = st::startError(pipeline.source(side)); !why.empty())
+                fprintf(stderr, "stereotrack: camera[%d]: %s\n", side, why.c_str());
         fprintf(stderr, "stereotrack: cannot start the cameras: %s\n", strerror(-r));
         return 1;
     }
@@ -147,6 +156,7 @@ int runToEnd(const st::Config& config, std::vector<std::unique_ptr<st::PoseSink>
     pipeline.stop();
     const double seconds = double(st::monotonicNs() - t0) / 1e9;
     const auto s = pipeline.stats();
+    if (getenv("ST_DEBUG_STATS")) fprintf(stderr, "%s\n", st::statusJson(s, 0).c_str());
     if (progress && tty) fputc('\n', stderr);
     if (summary)
         fprintf(stderr, "%llu pairs in %.2f s (%.1f pairs/s); latency p50 %.3f ms p99 %.3f ms; unpaired %llu\n",
@@ -212,7 +222,7 @@ int cmdReplay(const Args& a) {
                     config.file.c_str(), cam.name.c_str(), st::toString(cam.kind));
             return kExitUsage;
         }
-        if (cam.kind == st::CameraKind::kTestPattern) cam.fps = 0;
+        cam.paced = false;
     }
     std::vector<std::unique_ptr<st::PoseSink>> sinks;
     sinks.push_back(outputSink(a));
@@ -239,12 +249,46 @@ int cmdCheckConfig(const Args& a) {
     return rc;
 }
 
+// A pty pair whose far end is drained by a thread: the serial sink writes real bytes
+// into a tty, as it would into a UART, without a device.
+class DrainedPty {
+public:
+    int open() {
+        master_ = posix_openpt(O_RDWR | O_NOCTTY);
+        if (master_ < 0 || grantpt(master_) != 0 || unlockpt(master_) != 0) return -errno;
+        const int slave = ::open(ptsname(master_), O_RDWR | O_NOCTTY);
+        if (slave < 0) return -errno;
+        drain_ = std::thread([this] {
+            char buf[4096];
+            while (!stop_.load()) {
+                pollfd p{master_, POLLIN, 0};
+                if (poll(&p, 1, 50) > 0 && read(master_, buf, sizeof buf) > 0) continue;
+            }
+        });
+        return slave;
+    }
+    ~DrainedPty() {
+        stop_ = true;
+        if (drain_.joinable()) drain_.join();
+        if (master_ >= 0) close(master_);
+    }
+
+private:
+    int master_ = -1;
+    std::atomic<bool> stop_{false};
+    std::thread drain_;
+};
+
 int cmdBench(const Args& a) {
     if (a.help) {
-        puts("usage: stereotrack bench [--frames N] [--targets N] [--fps F]\n"
-             "Runs the pipeline on two generated VGA cameras paced at F frames/s (default 60)\n"
-             "and prints the capture-to-output latency percentiles; --fps 0 runs unpaced,\n"
-             "every frame processed, to measure throughput (latency then includes queueing).");
+        puts("usage: stereotrack bench [--frames N] [--targets N] [--fps F] [--width W --height H]\n"
+             "                         [--can IFACE] [--serial-pty]\n"
+             "Runs the pipeline on two generated cameras (VGA YUYV by default) paced at F\n"
+             "frames/s (default 60) and prints the latency percentiles from the frame's\n"
+             "handover by the camera to the moment every output has written it: JSON Lines to\n"
+             "/dev/null, plus classic CAN frames on IFACE (--can) and COBS packets into a pty\n"
+             "(--serial-pty) when given. --fps 0 runs unpaced, every frame processed, to\n"
+             "measure throughput (latency then includes queueing).");
         return 0;
     }
     const long long fps = intOption(a, "fps", 60);
@@ -254,10 +298,141 @@ int cmdBench(const Args& a) {
         fprintf(stderr, "stereotrack bench: --frames must be >= 1 and --targets 1..%d\n", st::kMaxTargets);
         return kExitUsage;
     }
+    st::Config config = demoConfig(frames, int(targets), int(fps));
+    for (auto& cam : config.cameras) {
+        cam.width = int(intOption(a, "width", 640));
+        cam.height = int(intOption(a, "height", 480));
+    }
     std::string error;
     std::vector<std::unique_ptr<st::PoseSink>> sinks;
+    if (a.options.count("can")) {
+        config.can.enabled = true;
+        config.can.interface = option(a, "can", "can0");
+        sinks = st::makeSinks(config, error);
+        if (sinks.empty()) {
+            fprintf(stderr, "stereotrack bench: %s\n", error.c_str());
+            return kExitUnavailable;
+        }
+    }
+    DrainedPty pty;
+    if (a.options.count("serial-pty")) {
+        const int fd = pty.open();
+        auto sink = fd >= 0 ? st::adoptSerialSink(fd, config.serial, error) : nullptr;
+        if (!sink) {
+            fprintf(stderr, "stereotrack bench: pty: %s\n", fd < 0 ? strerror(-fd) : error.c_str());
+            return kExitUnavailable;
+        }
+        sinks.push_back(std::move(sink));
+    }
     sinks.push_back(st::openTextSink(st::TextFormat::kJsonl, "/dev/null", error));
-    return runToEnd(demoConfig(frames, int(targets), int(fps)), std::move(sinks), frames, false, true, fps == 0);
+    return runToEnd(config, std::move(sinks), frames, false, true, fps == 0);
+}
+
+// Records both cameras of CONFIG (default: the built-in demo rig, in RGB) into
+// DIR/left and DIR/right as PPM/PGM files that `source = "replay"` plays back; for the
+// built-in rig also its calibration and a stereotrackd.toml replaying the recording.
+int cmdRecord(const Args& a) {
+    if (a.help || !a.options.count("output")) {
+        puts("usage: stereotrack record [CONFIG] --output DIR [--frames N] [--targets N]\n"
+             "Records N frame pairs (default 90) of the cameras of CONFIG, or of the built-in\n"
+             "demo rig when no CONFIG is given, into DIR/left/NNNNNN.ppm and DIR/right/...\n"
+             "(grey cameras as .pgm). For the built-in rig DIR also gets rig.yml (its\n"
+             "calibration) and stereotrackd.toml, a configuration that replays the recording.");
+        return a.help ? 0 : kExitUsage;
+    }
+    long long frames = intOption(a, "frames", 90);
+    const long long targets = std::clamp<long long>(intOption(a, "targets", 5), 1, 8);
+    st::Config config;
+    const bool builtIn = a.positional.empty();
+    if (builtIn) {
+        config = demoConfig(frames, int(targets));
+        for (auto& cam : config.cameras) cam.format = st::PixelFormat::kRgb24;
+    } else {
+        try {
+            config = st::loadConfig(a.positional[0]);
+        } catch (const st::ConfigError& e) {
+            fprintf(stderr, "stereotrack: %s\n", e.what());
+            return kExitConfig;
+        }
+    }
+    const std::string dir = option(a, "output", "");
+    std::error_code ec;
+    for (const char* side : {"left", "right"}) std::filesystem::create_directories(dir + "/" + side, ec);
+    if (ec) {
+        fprintf(stderr, "stereotrack record: --output: cannot create %s: %s\n", dir.c_str(), ec.message().c_str());
+        return 1;
+    }
+    std::string error;
+    auto sources = st::makeSources(config, error);
+    if (!sources[0]) {
+        fprintf(stderr, "stereotrack: %s\n", error.c_str());
+        return 1;
+    }
+    for (int side = 0; side < 2; ++side) {
+        if (const int r = sources[size_t(side)]->start(); r < 0) {
+            fprintf(stderr, "stereotrack record: camera[%d]: cannot start: %s %s\n", side, strerror(-r),
+                    st::startError(*sources[size_t(side)]).c_str());
+            return 1;
+        }
+    }
+    for (long long n = 0; n < frames; ++n) {
+        for (int side = 0; side < 2; ++side) {
+            st::Frame f;
+            int r;
+            while ((r = sources[size_t(side)]->next(f, 1000)) == -ETIMEDOUT) {}
+            if (r == -EPIPE) {
+                frames = n;
+                break;
+            }
+            if (r < 0) {
+                fprintf(stderr, "stereotrack record: camera[%d]: %s\n", side, strerror(-r));
+                return 1;
+            }
+            char path[64];
+            snprintf(path, sizeof path, "/%s/%06lld.%s", side ? "right" : "left", n,
+                     f.image.format == st::PixelFormat::kGrey ? "pgm" : "ppm");
+            const int w = st::writeNetpbm(dir + path, f.image, error);
+            sources[size_t(side)]->release(f);
+            if (w < 0) {
+                fprintf(stderr, "stereotrack record: %s\n", error.c_str());
+                return 1;
+            }
+        }
+    }
+    for (auto& s : sources) s->stop();
+    if (builtIn) {
+        const int w = config.cameras[0].width, h = config.cameras[0].height;
+        const double f = w * st::TestPatternSource::kFocalFactor;
+        FILE* rig = fopen((dir + "/rig.yml").c_str(), "w");
+        FILE* toml = fopen((dir + "/stereotrackd.toml").c_str(), "w");
+        if (!rig || !toml) {
+            fprintf(stderr, "stereotrack record: cannot write into %s\n", dir.c_str());
+            return 1;
+        }
+        fprintf(rig, "%%YAML:1.0\n---\n# the built-in demo rig: ideal, rectified, 0.1 m baseline\n"
+                     "image_width: %d\nimage_height: %d\n", w, h);
+        for (const char* k : {"K1", "K2"})
+            fprintf(rig, "%s: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ %.6f, 0., %.6f, 0., %.6f, %.6f, 0., 0., 1. ]\n",
+                    k, f, w / 2.0, f, h / 2.0);
+        for (const char* k : {"D1", "D2"})
+            fprintf(rig, "%s: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ 0., 0., 0., 0., 0. ]\n", k);
+        fprintf(rig, "R: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 1., 0., 0., 0., 1., 0., 0., 0., 1. ]\n"
+                     "T: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ %.6f, 0., 0. ]\n",
+                -st::TestPatternSource::kBaselineM);
+        fclose(rig);
+        fprintf(toml, "# Replays the recording next to this file (stereotrack record).\n");
+        for (const char* side : {"left", "right"})
+            fprintf(toml, "[[camera]]\nname = \"%s\"\nsource = \"replay\"\ndevice = \"%s\"\nwidth = %d\nheight = %d\n"
+                          "format = \"rgb24\"\nfps = 30\n\n", side, side, w, h);
+        fprintf(toml, "[calibration]\nfile = \"rig.yml\"\n\n");
+        for (const auto& t : config.targets)
+            fprintf(toml, "[[target]]\nname = \"%s\"\nrgb = [%d, %d, %d]\n\n", t.name.c_str(), t.colour.rgb[0],
+                    t.colour.rgb[1], t.colour.rgb[2]);
+        fprintf(toml, "[output.jsonl]\npath = \"-\"\n");
+        fclose(toml);
+    }
+    fprintf(stderr, "recorded %lld frame pairs into %s\n", frames, dir.c_str());
+    return 0;
 }
 
 int cmdNotYet(const char* name, const Args& a, const char* what) {
@@ -278,7 +453,7 @@ int main(int argc, char** argv) {
     }
     const std::string command = argv[1];
     Args args;
-    if (!parseArgs(argc, argv, 2, {"help", "version"}, args)) return kExitUsage;
+    if (!parseArgs(argc, argv, 2, {"help", "version", "serial-pty"}, args)) return kExitUsage;
     if (command == "--version" || args.options.count("version")) {
         printf("stereotrack %s\n", st::kVersion);
         return 0;
@@ -292,7 +467,7 @@ int main(int argc, char** argv) {
         return cmdNotYet("teach", args, "colour models need the vision stage's colour classes");
     if (command == "calibrate")
         return cmdNotYet("calibrate", args, "needs the stereo stage's calibration");
-    if (command == "record") return cmdNotYet("record", args, "needs the replay recorder");
+    if (command == "record") return cmdRecord(args);
     fprintf(stderr, "stereotrack: unknown command '%s'\n%s", command.c_str(), kUsage);
     return kExitUsage;
 }

@@ -95,13 +95,10 @@ int main(int argc, char** argv) {
     signal(SIGPIPE, SIG_IGN);
 
     std::string error;
-    std::array<std::unique_ptr<st::FrameSource>, 2> sources;
-    for (int side = 0; side < 2; ++side) {
-        sources[size_t(side)] = st::makeSource(config, side, error);
-        if (!sources[size_t(side)]) {
-            ST_LOG_ERROR("%s", error.c_str());
-            return 1;
-        }
+    auto sources = st::makeSources(config, error);
+    if (!sources[0]) {
+        ST_LOG_ERROR("%s", error.c_str());
+        return 1;
     }
     auto processor = st::makeProcessor(config, error);
     if (!processor) {
@@ -116,6 +113,9 @@ int main(int argc, char** argv) {
     st::Pipeline pipeline(st::pipelineOptions(config), std::move(sources), std::move(processor),
                           std::move(sinks));
     if (const int r = pipeline.start(); r < 0) {
+        for (int side = 0; side < 2; ++side)
+            if (const std::string why = st::startError(pipeline.source(side)); !why.empty())
+                ST_LOG_ERROR("camera[%d] (%s): %s", side, config.cameras[size_t(side)].name.c_str(), why.c_str());
         ST_LOG_ERROR("cannot start the cameras: %s", strerror(-r));
         return 1;
     }

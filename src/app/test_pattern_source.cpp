@@ -21,7 +21,8 @@ std::array<uint8_t, 3> TestPatternSource::discColour(int i) {
 
 std::array<double, 3> TestPatternSource::discPosition(int i, int64_t n) {
     const double t = double(n) / 30.0;
-    const double phase = i * 2.0 * M_PI / 5.0;
+    // five discs evenly around the loop; discs 5..7 run between them
+    const double phase = i * 2.0 * M_PI / 5.0 + (i >= 5 ? M_PI / 5.0 : 0.0);
     return {0.25 * std::cos(0.5 * t + phase), 0.15 * std::sin(0.7 * t + phase),
             1.2 + 0.3 * std::sin(0.3 * t + phase)};
 }

@@ -56,6 +56,8 @@ StereoCalibration testPatternRig(int width, int height) {
 }
 #endif
 
+constexpr int kMaxLabels = 4096;
+
 class VisionProcessor : public PairProcessor {
 public:
     explicit VisionProcessor(const Config& config) : config_(config) {
@@ -67,6 +69,7 @@ public:
             strncpy(p.name.data(), config.targets[i].name.c_str(), p.name.size() - 1);
             poses_.push_back(p);
         }
+        tracks_.resize(config.targets.size());
 #ifdef STEREOTRACK_HAVE_STEREO
         CalibrationLoadOptions load;
         load.imageWidth = config.cameras[0].width;
@@ -94,15 +97,7 @@ public:
         }
         for (int side = 0; side < 2; ++side) {
             const ImageView& image = side == 0 ? left.image : right.image;
-            for (auto& g : groups_) {
-                blobs_.clear();
-                if (g.segmenter[size_t(side)]->process(image, Rect{}, blobs_) != 0) continue;
-                for (const Blob& b : blobs_) {
-                    TargetPose& p = out.targets[size_t(g.firstTarget + b.cls)];
-                    (side == 0 ? p.seenLeft : p.seenRight) = true;
-                    (side == 0 ? p.left : p.right) = {float(b.cx), float(b.cy)};
-                }
-            }
+            for (auto& g : groups_) segmentGroup(g, side, image, out);
         }
         for (int i = 0; i < out.count; ++i) {
             TargetPose& p = out.targets[size_t(i)];
@@ -147,14 +142,77 @@ private:
 
     struct Group {
         int firstTarget = 0;
-        std::array<std::unique_ptr<Segmenter>, 2> segmenter;
+        int count = 0;
+        std::unique_ptr<Segmenter> segmenter;  // both images: they are processed in turn
     };
+
+    // Where a target was last seen in one image, to segment only a search window
+    // around its predicted position instead of the whole frame.
+    struct ImageTrack {
+        bool found = false;
+        float cx = 0, cy = 0, vx = 0, vy = 0;  // centroid and its last step, pixels
+        int size = 0;                          // larger side of its last bounding box
+    };
+
+    static Rect searchWindow(const ImageTrack& t, const ImageView& image) {
+        const float px = t.cx + t.vx, py = t.cy + t.vy;
+        const float half = float(t.size) + 12.0f + std::max(std::fabs(t.vx), std::fabs(t.vy));
+        // even columns: a YUYV/UYVY window must not split a pixel pair
+        const int x0 = std::max(0, int(px - half)) & ~1, y0 = std::max(0, int(py - half));
+        const int x1 = std::min(image.width, (int(px + half) + 2) & ~1);
+        const int y1 = std::min(image.height, int(py + half) + 1);
+        return x1 > x0 && y1 > y0 ? Rect{x0, y0, x1 - x0, y1 - y0} : Rect{0, 0, image.width, image.height};
+    }
+
+    void found(int target, int side, const Blob& b, PoseBatch& out) {
+        TargetPose& p = out.targets[size_t(target)];
+        (side == 0 ? p.seenLeft : p.seenRight) = true;
+        (side == 0 ? p.left : p.right) = {float(b.cx), float(b.cy)};
+        ImageTrack& t = tracks_[size_t(target)][size_t(side)];
+        t.vx = t.found ? float(b.cx) - t.cx : 0;
+        t.vy = t.found ? float(b.cy) - t.cy : 0;
+        t.cx = float(b.cx);
+        t.cy = float(b.cy);
+        t.size = std::max(b.bbox.width, b.bbox.height);
+        t.found = true;
+    }
+
+    // Targets seen in the last pair are looked for in their search windows only; when
+    // one of the group was lost, the whole frame is segmented once to find it again.
+    void segmentGroup(Group& g, int side, const ImageView& image, PoseBatch& out) {
+        bool anyLost = false;
+        for (int k = 0; k < g.count; ++k) anyLost |= !tracks_[size_t(g.firstTarget + k)][size_t(side)].found;
+        Segmenter& seg = *g.segmenter;
+        if (anyLost) {
+            blobs_.clear();
+            for (int k = 0; k < g.count; ++k) tracks_[size_t(g.firstTarget + k)][size_t(side)].found = false;
+            if (seg.process(image, Rect{}, blobs_) != 0) return;
+            for (const Blob& b : blobs_) found(g.firstTarget + b.cls, side, b, out);
+            return;
+        }
+        for (int k = 0; k < g.count; ++k) {
+            const int target = g.firstTarget + k;
+            ImageTrack& t = tracks_[size_t(target)][size_t(side)];
+            blobs_.clear();
+            const Blob* best = nullptr;
+            if (seg.process(image, searchWindow(t, image), blobs_) == 0)
+                for (const Blob& b : blobs_)
+                    if (b.cls == k && (!best || b.area > best->area)) best = &b;
+            if (best) found(target, side, *best, out);
+            else t.found = false;
+        }
+    }
 
     void build(const ImageView* firstLeft) {
         for (size_t first = 0; first < config_.targets.size(); first += kMaxClasses) {
             SegmenterConfig sc;
             sc.maxWidth = width_;
             sc.maxHeight = height_;
+            // The labeler's worst case (a label per two pixels, ~10 MiB at VGA, zeroed
+            // and so resident) is for arbitrary masks; a colour class after the opening
+            // has a few dozen components, and one that overflows this is noise anyway
+            // (the overflow is counted, not fatal).
+            sc.maxLabels = kMaxLabels;
             for (size_t i = first; i < std::min(config_.targets.size(), first + kMaxClasses); ++i) {
                 const TargetConfig& t = config_.targets[i];
                 ColourClass cls;
@@ -168,7 +226,8 @@ private:
             }
             Group g;
             g.firstTarget = int(first);
-            for (auto& s : g.segmenter) s = std::make_unique<Segmenter>(sc);
+            g.count = int(sc.classes.size());
+            g.segmenter = std::make_unique<Segmenter>(sc);
             groups_.push_back(std::move(g));
         }
     }
@@ -177,6 +236,7 @@ private:
     int width_ = 0, height_ = 0;
     std::vector<TargetPose> poses_;
     std::vector<Group> groups_;
+    std::vector<std::array<ImageTrack, 2>> tracks_;
     BlobList blobs_{256};
 #ifdef STEREOTRACK_HAVE_STEREO
     std::unique_ptr<StereoTriangulator> triangulator_;

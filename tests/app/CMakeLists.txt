@@ -25,3 +25,10 @@ if(TARGET st::vision)
     target_compile_definitions(app_vision_processor_test PRIVATE STEREOTRACK_HAVE_STEREO)
   endif()
 endif()
+
+# Resident set of the daemon under a looping full-speed replay with every output on.
+st_add_test(app_memory_test SOURCES memory_soak_test.cpp DEPS st::core LABELS integration TIMEOUT 120)
+target_compile_definitions(app_memory_test PRIVATE
+  STEREOTRACKD_PATH="$<TARGET_FILE:stereotrackd>"
+  STEREOTRACK_CLI_PATH="$<TARGET_FILE:stereotrack>")
+add_dependencies(app_memory_test stereotrackd stereotrack)
