@@ -30,7 +30,7 @@ if(TARGET st::link)
   target_link_libraries(stereotrack_app PRIVATE st::link)
   target_compile_definitions(stereotrack_app PRIVATE STEREOTRACK_HAVE_LINK)
 endif()
-foreach(backend capture_v4l2:V4L2 capture_libcamera:LIBCAMERA)
+foreach(backend capture_v4l2:V4L2 capture_libcamera:LIBCAMERA capture_aravis:ARAVIS)
   string(REPLACE ":" ";" parts ${backend})
   list(GET parts 0 lib)
   list(GET parts 1 flag)
@@ -55,6 +55,13 @@ if(TARGET st::replay)
   target_link_libraries(stereotrack_replay_netpbm PUBLIC st::capture PRIVATE stereotrack_build_flags)
   target_link_libraries(stereotrack_app PUBLIC
     $<IF:$<BOOL:$<TARGET_PROPERTY:STEREOTRACK_LEAN_REPLAY>>,stereotrack_replay_netpbm,st::replay>)
+endif()
+
+# The demo's default sequence is rendered in-process (src/render needs no OpenCV).
+if(TARGET st::render AND TARGET st::replay)
+  target_sources(stereotrack_app PRIVATE rendered_sequence.cpp)
+  target_link_libraries(stereotrack_app PRIVATE st::render)
+  target_compile_definitions(stereotrack_app PUBLIC STEREOTRACK_HAVE_RENDER)
 endif()
 
 add_executable(stereotrackd stereotrackd.cpp)

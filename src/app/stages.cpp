@@ -21,6 +21,9 @@
 #ifdef STEREOTRACK_HAVE_LIBCAMERA
 #include "capture/libcamera_source.h"
 #endif
+#ifdef STEREOTRACK_HAVE_ARAVIS
+#include "capture/aravis_source.h"
+#endif
 
 namespace st {
 
@@ -98,6 +101,19 @@ std::unique_ptr<FrameSource> makeLibcamera(const CameraConfig& c) {
 }
 #endif
 
+#ifdef STEREOTRACK_HAVE_ARAVIS
+std::unique_ptr<FrameSource> makeAravis(const CameraConfig& c) {
+    AravisConfig a;
+    a.camera = c.device;
+    a.format = c.format;
+    a.width = c.width;
+    a.height = c.height;
+    a.frameRate = c.fps;
+    a.buffers = c.buffers;
+    return std::make_unique<AravisSource>(a);
+}
+#endif
+
 }  // namespace
 
 std::array<std::unique_ptr<FrameSource>, 2> makeSources(const Config& config, std::string& error) {
@@ -120,6 +136,9 @@ std::array<std::unique_ptr<FrameSource>, 2> makeSources(const Config& config, st
 #ifdef STEREOTRACK_HAVE_LIBCAMERA
             case CameraKind::kLibcamera: s = makeLibcamera(c); break;
 #endif
+#ifdef STEREOTRACK_HAVE_ARAVIS
+            case CameraKind::kAravis: s = makeAravis(c); break;
+#endif
             default:
                 error = config.file + ": " + key + ".source: \"" + toString(c.kind) +
                         "\" cameras are not built into this stereotrack";
@@ -136,6 +155,9 @@ std::string startError(const FrameSource& source) {
 #endif
 #ifdef STEREOTRACK_HAVE_V4L2
     if (const auto* v = dynamic_cast<const V4l2Source*>(&source); v && !v->lastError().empty()) return v->lastError();
+#endif
+#ifdef STEREOTRACK_HAVE_ARAVIS
+    if (const auto* a = dynamic_cast<const AravisSource*>(&source); a && !a->error().empty()) return a->error();
 #endif
     (void)source;
     return {};

@@ -17,6 +17,10 @@
 
 #include "app/config.h"
 #include "app/link_sinks.h"
+#ifdef STEREOTRACK_HAVE_RENDER
+#include <cmath>
+#include "app/rendered_sequence.h"
+#endif
 #include "capture/netpbm.h"
 #include "app/log.h"
 #include "app/stages.h"
@@ -181,16 +185,70 @@ std::unique_ptr<st::PoseSink> outputSink(const Args& a) {
     return sink;
 }
 
-int cmdDemo(const Args& a) {
-    if (a.help) {
-        puts("usage: stereotrack demo [--frames N] [--targets N] [--format jsonl|csv] [--output FILE]\n"
-             "Runs the whole pipeline on the built-in default sequence (a generated stereo rig\n"
-             "with coloured targets) and prints one JSON object (or CSV rows) per frame pair:\n"
-             "each target's name, 3-D position in metres in the left camera frame, centroids in\n"
-             "both images, state and confidence. Defaults: 90 frames, 5 targets, jsonl to stdout.");
+#ifdef STEREOTRACK_HAVE_RENDER
+// Compares the poses with the rendered sequence's ground truth as they go out, for the
+// demo's closing summary: how many pairs had a 3-D fix per target and how far off.
+class TruthSink : public st::PoseSink {
+public:
+    struct Tally {
+        std::vector<std::string> names;
+        std::vector<int> fixes;
+        std::vector<double> sumError, maxError;
+    };
+    TruthSink(const st::RenderedSequence& seq, std::shared_ptr<Tally> tally) : seq_(seq), tally_(std::move(tally)) {
+        tally_->names = seq.targets;
+        tally_->fixes.assign(seq.targets.size(), 0);
+        tally_->sumError.assign(seq.targets.size(), 0);
+        tally_->maxError.assign(seq.targets.size(), 0);
+    }
+    int write(const st::PoseBatch& b) override {
+        const size_t frame = size_t(b.leftSequence);
+        if (frame >= seq_.truth.size()) return 0;
+        for (int i = 0; i < b.count && size_t(i) < seq_.targets.size(); ++i) {
+            const st::TargetPose& p = b.targets[size_t(i)];
+            if (!p.hasPosition) continue;
+            const auto& t = seq_.truth[frame][size_t(i)];
+            const double e = std::hypot(p.position[0] - t[0], p.position[1] - t[1], p.position[2] - t[2]);
+            ++tally_->fixes[size_t(i)];
+            tally_->sumError[size_t(i)] += e;
+            tally_->maxError[size_t(i)] = std::max(tally_->maxError[size_t(i)], e);
+        }
         return 0;
     }
-    const long long frames = intOption(a, "frames", 90);
+    std::string_view name() const override { return "ground-truth"; }
+
+private:
+    const st::RenderedSequence& seq_;
+    std::shared_ptr<Tally> tally_;
+};
+#endif
+
+int cmdDemo(const Args& a) {
+    if (a.help) {
+        puts("usage: stereotrack demo [--sequence rendered|test-pattern] [--scenario NAME]\n"
+             "                        [--frames N] [--targets N] [--format jsonl|csv] [--output FILE]\n"
+             "Runs the whole pipeline (capture replay -> pairing -> colour segmentation in search\n"
+             "windows -> stereo triangulation -> outputs) on the default sequence and prints one\n"
+             "JSON object (or CSV rows) per frame pair: each target's name, 3-D position in\n"
+             "metres in the left camera frame, centroids in both images, state and confidence.\n"
+             "  rendered (default): src/render's scenario NAME (default depth_sweep: red, green\n"
+             "    and blue balls from 0.5 m to 4 m, a distorted 12 cm rig), rendered once into\n"
+             "    the cache folder (~/.cache/stereotrack) and replayed from there with its\n"
+             "    calibration; the closing summary compares the poses with the ground truth.\n"
+             "  test-pattern: --targets N coloured discs circling 1-1.5 m in front of an ideal rig.\n"
+             "Defaults: 60 frames (90 for the test pattern), jsonl to stdout.");
+        return 0;
+    }
+#ifdef STEREOTRACK_HAVE_RENDER
+    const std::string sequence = option(a, "sequence", "rendered");
+#else
+    const std::string sequence = option(a, "sequence", "test-pattern");
+#endif
+    if (sequence != "rendered" && sequence != "test-pattern") {
+        fprintf(stderr, "stereotrack demo: --sequence: expected rendered or test-pattern, got '%s'\n", sequence.c_str());
+        return kExitUsage;
+    }
+    const long long frames = intOption(a, "frames", sequence == "rendered" ? 60 : 90);
     const long long targets = intOption(a, "targets", 5);
     if (frames < 1 || targets < 1 || targets > st::kMaxTargets) {
         fprintf(stderr, "stereotrack demo: --frames must be >= 1 and --targets 1..%d\n", st::kMaxTargets);
@@ -198,7 +256,40 @@ int cmdDemo(const Args& a) {
     }
     std::vector<std::unique_ptr<st::PoseSink>> sinks;
     sinks.push_back(outputSink(a));
-    return runToEnd(demoConfig(frames, int(targets)), std::move(sinks), frames, true, true);
+    if (sequence == "test-pattern") return runToEnd(demoConfig(frames, int(targets)), std::move(sinks), frames, true, true);
+#ifdef STEREOTRACK_HAVE_RENDER
+    const std::string scenario = option(a, "scenario", "depth_sweep");
+    const std::string dir = st::renderCacheDir() + "/" + scenario + "-" + std::to_string(frames);
+    st::RenderedSequence seq;
+    std::string error;
+    const int64_t t0 = st::monotonicNs();
+    if (!st::renderSequence(scenario, int(frames), 640, 480, dir, seq, error)) {
+        fprintf(stderr, "stereotrack demo: --scenario: %s\n", error.c_str());
+        return kExitUsage;
+    }
+    if (st::monotonicNs() - t0 > 100'000'000)
+        fprintf(stderr, "rendered %s (%d frame pairs) into %s in %.1f s\n", scenario.c_str(), seq.frames, dir.c_str(),
+                double(st::monotonicNs() - t0) / 1e9);
+    st::Config config;
+    try {
+        config = st::loadConfig(seq.config);
+    } catch (const st::ConfigError& e) {
+        fprintf(stderr, "stereotrack: %s\n", e.what());
+        return kExitConfig;
+    }
+    for (auto& cam : config.cameras) cam.paced = false;
+    auto tally = std::make_shared<TruthSink::Tally>();
+    sinks.push_back(std::make_unique<TruthSink>(seq, tally));
+    const int rc = runToEnd(config, std::move(sinks), seq.frames, true, true);
+    if (rc == 0)
+        for (size_t i = 0; i < tally->names.size(); ++i)
+            fprintf(stderr, "%s: 3-D fix in %d of %d pairs; error vs ground truth mean %.1f mm, max %.1f mm\n",
+                    tally->names[i].c_str(), tally->fixes[i], seq.frames,
+                    tally->fixes[i] ? 1000 * tally->sumError[i] / tally->fixes[i] : 0.0, 1000 * tally->maxError[i]);
+    return rc;
+#else
+    return kExitUsage;
+#endif
 }
 
 int cmdReplay(const Args& a) {

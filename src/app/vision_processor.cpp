@@ -70,6 +70,7 @@ public:
             poses_.push_back(p);
         }
         tracks_.resize(config.targets.size());
+        clipped_.resize(config.targets.size());
 #ifdef STEREOTRACK_HAVE_STEREO
         CalibrationLoadOptions load;
         load.imageWidth = config.cameras[0].width;
@@ -94,6 +95,7 @@ public:
             TargetPose& p = out.targets[i];
             p = poses_[i];
             p.seenLeft = p.seenRight = false;
+            clipped_[i] = {false, false};
         }
         for (int side = 0; side < 2; ++side) {
             const ImageView& image = side == 0 ? left.image : right.image;
@@ -118,6 +120,10 @@ private:
         right_.clear();
         for (int i = 0; i < out.count; ++i) {
             const TargetPose& p = out.targets[size_t(i)];
+            // A blob cut by the image border has its centroid pulled inwards: a depth
+            // from it would be wrong by up to metres (a near target half out of view), so
+            // such a target is reported seen but without a 3-D fix.
+            if (clipped_[size_t(i)][0] || clipped_[size_t(i)][1]) continue;
             if (p.seenLeft) left_.push_back({uint32_t(i), {p.left[0], p.left[1]}, 0.1});
             if (p.seenRight) right_.push_back({uint32_t(i), {p.right[0], p.right[1]}, 0.1});
         }
@@ -164,8 +170,10 @@ private:
         return x1 > x0 && y1 > y0 ? Rect{x0, y0, x1 - x0, y1 - y0} : Rect{0, 0, image.width, image.height};
     }
 
-    void found(int target, int side, const Blob& b, PoseBatch& out) {
+    void found(int target, int side, const Blob& b, const ImageView& image, PoseBatch& out) {
         TargetPose& p = out.targets[size_t(target)];
+        clipped_[size_t(target)][size_t(side)] = b.bbox.x <= 0 || b.bbox.y <= 0 ||
+                                                 b.bbox.right() >= image.width || b.bbox.bottom() >= image.height;
         (side == 0 ? p.seenLeft : p.seenRight) = true;
         (side == 0 ? p.left : p.right) = {float(b.cx), float(b.cy)};
         ImageTrack& t = tracks_[size_t(target)][size_t(side)];
@@ -187,7 +195,7 @@ private:
             blobs_.clear();
             for (int k = 0; k < g.count; ++k) tracks_[size_t(g.firstTarget + k)][size_t(side)].found = false;
             if (seg.process(image, Rect{}, blobs_) != 0) return;
-            for (const Blob& b : blobs_) found(g.firstTarget + b.cls, side, b, out);
+            for (const Blob& b : blobs_) found(g.firstTarget + b.cls, side, b, image, out);
             return;
         }
         for (int k = 0; k < g.count; ++k) {
@@ -198,7 +206,7 @@ private:
             if (seg.process(image, searchWindow(t, image), blobs_) == 0)
                 for (const Blob& b : blobs_)
                     if (b.cls == k && (!best || b.area > best->area)) best = &b;
-            if (best) found(target, side, *best, out);
+            if (best) found(target, side, *best, image, out);
             else t.found = false;
         }
     }
@@ -237,6 +245,7 @@ private:
     std::vector<TargetPose> poses_;
     std::vector<Group> groups_;
     std::vector<std::array<ImageTrack, 2>> tracks_;
+    std::vector<std::array<bool, 2>> clipped_;  // blob touches the image border, per side
     BlobList blobs_{256};
 #ifdef STEREOTRACK_HAVE_STEREO
     std::unique_ptr<StereoTriangulator> triangulator_;

@@ -1,6 +1,9 @@
 // The stereotrack command-line tool as a user runs it.
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <memory>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -18,15 +21,18 @@ struct CliRun {
     std::string out, err;
 };
 
-CliRun run(const std::vector<std::string>& args) {
+// Runs several invocations at once (each program start costs ~0.3 s of dynamic linking
+// of OpenCV's libraries; in parallel the test stays short on a loaded machine).
+std::vector<CliRun> runAll(const std::vector<std::vector<std::string>>& invocations) {
     const fs::path dir = fs::temp_directory_path() / ("st-cli-" + std::to_string(getpid()));
     fs::create_directories(dir);
-    std::vector<std::string> argv = {STEREOTRACK_CLI_PATH};
-    argv.insert(argv.end(), args.begin(), args.end());
-    int code;
-    {
-        test::ChildProcess p(argv, {}, (dir / "err").string(), (dir / "out").string());
-        code = p.wait(60000);
+    std::vector<std::unique_ptr<test::ChildProcess>> children;
+    for (size_t i = 0; i < invocations.size(); ++i) {
+        std::vector<std::string> argv = {STEREOTRACK_CLI_PATH};
+        argv.insert(argv.end(), invocations[i].begin(), invocations[i].end());
+        children.push_back(std::make_unique<test::ChildProcess>(
+            argv, std::vector<std::string>{"XDG_CACHE_HOME=" + (fs::temp_directory_path() / "st-cli-cache").string()},
+            (dir / ("err" + std::to_string(i))).string(), (dir / ("out" + std::to_string(i))).string()));
     }
     auto slurp = [](const fs::path& f) {
         std::ifstream in(f);
@@ -34,10 +40,17 @@ CliRun run(const std::vector<std::string>& args) {
         s << in.rdbuf();
         return s.str();
     };
-    CliRun r{code, slurp(dir / "out"), slurp(dir / "err")};
+    std::vector<CliRun> runs;
+    for (size_t i = 0; i < children.size(); ++i) {
+        const int code = children[i]->wait(60000);
+        runs.push_back({code, slurp(dir / ("out" + std::to_string(i))), slurp(dir / ("err" + std::to_string(i)))});
+    }
+    children.clear();
     fs::remove_all(dir);
-    return r;
+    return runs;
 }
+
+CliRun run(const std::vector<std::string>& args) { return runAll({args})[0]; }
 
 std::vector<std::string> lines(const std::string& text) {
     std::vector<std::string> v;
@@ -47,27 +60,35 @@ std::vector<std::string> lines(const std::string& text) {
 }
 
 TEST(Cli, VersionAndHelpEverywhere) {
-    const CliRun v = run({"--version"});
+    const std::vector<const char*> commands = {"demo", "replay", "check-config", "bench", "teach", "calibrate", "record"};
+    std::vector<std::vector<std::string>> calls = {{"--version"}, {"--help"}, {"frobnicate"}};
+    for (const char* cmd : commands) {
+        calls.push_back({cmd, "--help"});
+        calls.push_back({cmd, "--version"});
+    }
+    const auto runs = runAll(calls);
+    const CliRun& v = runs[0];
     EXPECT_EQ(v.code, 0);
     EXPECT_EQ(v.out.rfind("stereotrack ", 0), 0u) << v.out;
-    for (const char* cmd : {"demo", "replay", "check-config", "bench", "teach", "calibrate", "record"}) {
-        const CliRun h = run({cmd, "--help"});
+    for (size_t i = 0; i < commands.size(); ++i) {
+        const std::string cmd = commands[i];
+        const CliRun& h = runs[3 + 2 * i];
         EXPECT_EQ(h.code, 0) << cmd;
-        EXPECT_NE(h.out.find(std::string("usage: stereotrack ") + cmd), std::string::npos) << cmd << ": " << h.out;
-        const CliRun ver = run({cmd, "--version"});
+        EXPECT_NE(h.out.find("usage: stereotrack " + cmd), std::string::npos) << cmd << ": " << h.out;
+        const CliRun& ver = runs[4 + 2 * i];
         EXPECT_EQ(ver.code, 0) << cmd;
         EXPECT_EQ(ver.out, v.out) << cmd;
     }
-    const CliRun h = run({"--help"});
+    const CliRun& h = runs[1];
     EXPECT_EQ(h.code, 0);
     EXPECT_NE(h.out.find("demo"), std::string::npos);
-    const CliRun bad = run({"frobnicate"});
+    const CliRun& bad = runs[2];
     EXPECT_EQ(bad.code, 2);
     EXPECT_NE(bad.err.find("unknown command 'frobnicate'"), std::string::npos) << bad.err;
 }
 
 TEST(Cli, DemoPrintsOneJsonObjectPerFramePair) {
-    const CliRun r = run({"demo", "--frames", "12", "--targets", "3"});
+    const CliRun r = run({"demo", "--sequence", "test-pattern", "--frames", "12", "--targets", "3"});
     ASSERT_EQ(r.code, 0) << r.err;
     const auto l = lines(r.out);
     ASSERT_EQ(l.size(), 12u) << r.out;
@@ -82,8 +103,32 @@ TEST(Cli, DemoPrintsOneJsonObjectPerFramePair) {
     EXPECT_NE(r.err.find("12 pairs in"), std::string::npos) << r.err;
 }
 
+// The default demo: src/render's depth sweep (three balls from 0.5 m to 4 m, a distorted
+// rig) rendered into the cache, replayed with its calibration, poses against the truth.
+TEST(Cli, DefaultDemoTracksTheRenderedSequenceInThreeD) {
+    const CliRun r = run({"demo", "--frames", "24"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto l = lines(r.out);
+    ASSERT_EQ(l.size(), 24u) << r.err;
+    for (const char* name : {"red_ball", "green_ball", "blue_ball"}) {
+        EXPECT_NE(l[10].find(std::string("\"name\":\"") + name + "\",\"state\":\"tracked\""), std::string::npos) << l[10];
+        const size_t at = r.err.find(std::string(name) + ": 3-D fix in ");
+        ASSERT_NE(at, std::string::npos) << r.err;
+        int fixes = 0, of = 0;
+        double mean = 0, max = 0;
+        ASSERT_EQ(sscanf(r.err.c_str() + at + strlen(name), ": 3-D fix in %d of %d pairs; error vs ground truth mean %lf mm, max %lf mm",
+                         &fixes, &of, &mean, &max), 4) << r.err;
+        EXPECT_EQ(of, 24);
+        // the red ball starts at 0.5 m, half out of the right image: no fix until in view
+        EXPECT_GE(fixes, std::string(name) == "red_ball" ? 1 : 24) << name;
+        // a few mm at 0.5-4 m with a 12 cm baseline (docs/ACCURACY.md has the stereo figures)
+        EXPECT_LT(mean, 25.0) << name << ": " << r.err;
+        EXPECT_LT(max, 60.0) << name << ": " << r.err;
+    }
+}
+
 TEST(Cli, DemoCsvHasHeaderAndARowPerTargetPerPair) {
-    const CliRun r = run({"demo", "--frames", "4", "--targets", "2", "--format", "csv"});
+    const CliRun r = run({"demo", "--sequence", "test-pattern", "--frames", "4", "--targets", "2", "--format", "csv"});
     ASSERT_EQ(r.code, 0) << r.err;
     const auto l = lines(r.out);
     ASSERT_EQ(l.size(), 1u + 4u * 2u);

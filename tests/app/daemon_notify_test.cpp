@@ -133,17 +133,23 @@ TEST(DaemonNotify, ReadyWatchdogStatusReloadAndStop) {
     daemon.signal(SIGHUP);
     EXPECT_TRUE(sock.waitFor("RELOADING=1", 2000, got));
     EXPECT_TRUE(sock.waitFor("READY=1", 2000, got));
-    sock.collect(300, got);
     {
-        std::ifstream in(poses);
+        // Poll rather than sleep a fixed time: on a loaded machine the first pair with the
+        // new target may take a while.
         std::string line, last;
         int lines = 0, withGreen = 0;
         bool firstIsPairZero = false;
-        while (std::getline(in, line)) {
-            if (lines == 0) firstIsPairZero = line.rfind("{\"pair\":0,", 0) == 0;
-            ++lines;
-            if (line.find("\"name\":\"green\"") != std::string::npos) ++withGreen;
-            last = line;
+        for (const int64_t until = monotonicNs() + 5'000'000'000LL; withGreen == 0 && monotonicNs() < until;) {
+            sock.collect(50, got);
+            std::ifstream in(poses);
+            lines = withGreen = 0;
+            while (std::getline(in, line)) {
+                if (lines == 0) firstIsPairZero = line.rfind("{\"pair\":0,", 0) == 0;
+                if (!line.empty() && line.back() != '}') break;  // being written
+                ++lines;
+                if (line.find("\"name\":\"green\"") != std::string::npos) ++withGreen;
+                last = line;
+            }
         }
         EXPECT_TRUE(firstIsPairZero);
         EXPECT_GT(withGreen, 0) << "reloaded target not in the output";
