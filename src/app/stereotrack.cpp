@@ -373,12 +373,13 @@ private:
 int cmdBench(const Args& a) {
     if (a.help) {
         puts("usage: stereotrack bench [--frames N] [--targets N] [--fps F] [--width W --height H]\n"
-             "                         [--can IFACE] [--serial-pty]\n"
+             "                         [--can IFACE] [--serial-pty] [--realtime PRIO]\n"
              "Runs the pipeline on two generated cameras (VGA YUYV by default) paced at F\n"
              "frames/s (default 60) and prints the latency percentiles from the frame's\n"
              "handover by the camera to the moment every output has written it: JSON Lines to\n"
              "/dev/null, plus classic CAN frames on IFACE (--can) and COBS packets into a pty\n"
-             "(--serial-pty) when given. --fps 0 runs unpaced, every frame processed, to\n"
+             "(--serial-pty) when given; --realtime runs the pipeline threads SCHED_FIFO at\n"
+             "PRIO (as the daemon's realtime_priority). --fps 0 runs unpaced, every frame processed, to\n"
              "measure throughput (latency then includes queueing).");
         return 0;
     }
@@ -390,6 +391,7 @@ int cmdBench(const Args& a) {
         return kExitUsage;
     }
     st::Config config = demoConfig(frames, int(targets), int(fps));
+    config.realtimePriority = int(intOption(a, "realtime", 0));
     for (auto& cam : config.cameras) {
         cam.width = int(intOption(a, "width", 640));
         cam.height = int(intOption(a, "height", 480));
