@@ -27,8 +27,18 @@ if(TARGET st::vision)
 endif()
 
 # Resident set of the daemon under a looping full-speed replay with every output on.
-st_add_test(app_memory_test SOURCES memory_soak_test.cpp DEPS st::core LABELS integration TIMEOUT 120)
+st_add_test(app_memory_test SOURCES memory_soak_test.cpp DEPS st::app LABELS integration TIMEOUT 120)
 target_compile_definitions(app_memory_test PRIVATE
   STEREOTRACKD_PATH="$<TARGET_FILE:stereotrackd>"
-  STEREOTRACK_CLI_PATH="$<TARGET_FILE:stereotrack>")
+  STEREOTRACK_CLI_PATH="$<TARGET_FILE:stereotrack>"
+  STEREOTRACK_APP_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(app_memory_test PRIVATE st::protocol)
 add_dependencies(app_memory_test stereotrackd stereotrack)
+# The same in a VM with vcan0: CAN output on too, its frames decoded from the bus and
+# checked against the test pattern's ground truth.
+if(COMMAND st_add_vm_test AND NOT CMAKE_CROSSCOMPILING)
+  st_add_vm_test(app_memory_vm_test COMMAND $<TARGET_FILE:app_memory_test>
+    MODULES vcan can_raw
+    SETUP "ip link add dev vcan0 type vcan && ip link set vcan0 up"
+    TIMEOUT 120)
+endif()
