@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
 # The README's main job: installs what is needed, builds the stereotrack tool and runs
-# the full pipeline (capture -> pairing -> colour segmentation -> stereo triangulation)
-# on the built-in default sequence: five coloured targets circling 1-1.5 m in front of
-# a generated stereo rig. Prints one JSON object per frame pair with each target's 3-D
+# the full pipeline (replay -> stereo pairing -> colour segmentation in search windows
+# -> stereo undistortion/triangulation -> outputs) on the default sequence: src/render's
+# "depth_sweep" scenario (red, green and blue balls moving from 0.5 m to 4 m in front
+# of a distorted 12 cm stereo rig), rendered once into ~/.cache/stereotrack and replayed
+# with its calibration. Prints one JSON object per frame pair with each target's 3-D
 # position in metres (left camera frame), its centroids in both images, state and
-# confidence. Extra arguments go to `stereotrack demo` (e.g. --frames 300 --format csv).
+# confidence, then (on stderr) the error against the renderer's ground truth. Extra
+# arguments go to `stereotrack demo` (e.g. --frames 120 --format csv, --scenario NAME,
+# --sequence test-pattern).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
