@@ -227,7 +227,8 @@ TargetConfig readTarget(Section& s) {
                                : "more than one colour: expected exactly one of rgb, click or hsi");
     c.tolerance = int(s.integer("tolerance", 24, 1, 255));
     t.minArea = int(s.integer("min_area", 12, 1, 1 << 24));
-    s.finish({"name", "rgb", "click", "hsi", "tolerance", "min_area"});
+    t.colourClass = s.string("colour_class", "");
+    s.finish({"name", "rgb", "click", "hsi", "tolerance", "min_area", "colour_class"});
     return t;
 }
 

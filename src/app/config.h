@@ -54,6 +54,9 @@ struct TargetConfig {
     std::string name;
     ColourTeach colour;
     int minArea = 12;  // pixels; smaller blobs are noise
+    // Targets naming the same class share one colour model (the first one's): the
+    // tracker then keeps them apart by motion, e.g. two hands of the same skin colour.
+    std::string colourClass;
 };
 
 struct CanOutputConfig {

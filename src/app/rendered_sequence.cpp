@@ -26,7 +26,7 @@ namespace {
 // What identifies a rendering: a folder holding this stamp was completed for it.
 std::string stampOf(const std::string& scenario, int frames, int width, int height) {
     std::ostringstream s;
-    s << "scenario=" << scenario << " frames=" << frames << " size=" << width << "x" << height << " v1\n";
+    s << "scenario=" << scenario << " frames=" << frames << " size=" << width << "x" << height << " v2\n";
     return s.str();
 }
 
@@ -134,6 +134,8 @@ bool renderSequence(const std::string& scenario, int frames, int width, int heig
     for (int i : targets) {
         const auto& cam = first.objects[size_t(i)].camera[0];
         toml << "[[target]]\nname = \"" << sc.scene.objects[size_t(i)].name << "\"\n";
+        if (!sc.scene.objects[size_t(i)].colourClass.empty())
+            toml << "colour_class = \"" << sc.scene.objects[size_t(i)].colourClass << "\"\n";
         if (cam.inImage && cam.visibleFraction() > 0.5)
             toml << "click = [" << int(std::lround(cam.u)) << ", " << int(std::lround(cam.v)) << "]\n\n";
         else {

@@ -10,6 +10,9 @@
 #include "app/test_pattern_source.h"
 #include "vision/segmenter.h"
 #include "vision/teach.h"
+#ifdef STEREOTRACK_HAVE_TRACK
+#include "track/tracker.h"
+#endif
 #ifdef STEREOTRACK_HAVE_STEREO
 #include "stereo/calibration_file.h"
 #include "stereo/stereo_triangulator.h"
@@ -71,6 +74,7 @@ public:
         }
         tracks_.resize(config.targets.size());
         clipped_.resize(config.targets.size());
+        use_.resize(config.targets.size());
 #ifdef STEREOTRACK_HAVE_STEREO
         CalibrationLoadOptions load;
         load.imageWidth = config.cameras[0].width;
@@ -97,6 +101,13 @@ public:
             p.seenLeft = p.seenRight = false;
             clipped_[i] = {false, false};
         }
+#ifdef STEREOTRACK_HAVE_TRACK
+        if (trackers_[0]) {
+            trackPair(left.image, right.image, out);
+            triangulate(out);
+            return;
+        }
+#endif
         for (int side = 0; side < 2; ++side) {
             const ImageView& image = side == 0 ? left.image : right.image;
             for (auto& g : groups_) segmentGroup(g, side, image, out);
@@ -107,6 +118,7 @@ public:
             p.state = seen == 2 ? PoseState::kTracked : seen == 1 ? PoseState::kAcquiring : PoseState::kLost;
             p.confidence = float(seen) / 2.0f;
             p.hasPosition = false;
+            use_[size_t(i)] = {p.seenLeft, p.seenRight};
         }
         triangulate(out);
     }
@@ -124,8 +136,8 @@ private:
             // from it would be wrong by up to metres (a near target half out of view), so
             // such a target is reported seen but without a 3-D fix.
             if (clipped_[size_t(i)][0] || clipped_[size_t(i)][1]) continue;
-            if (p.seenLeft) left_.push_back({uint32_t(i), {p.left[0], p.left[1]}, 0.1});
-            if (p.seenRight) right_.push_back({uint32_t(i), {p.right[0], p.right[1]}, 0.1});
+            if (use_[size_t(i)][0]) left_.push_back({uint32_t(i), {p.left[0], p.left[1]}, 0.1});
+            if (use_[size_t(i)][1]) right_.push_back({uint32_t(i), {p.right[0], p.right[1]}, 0.1});
         }
         const size_t n = triangulator_->process(left_, right_, stereo_);
         for (size_t k = 0; k < n; ++k) {
@@ -211,7 +223,112 @@ private:
         }
     }
 
+    ColourModel taughtModel(const TargetConfig& t, const ImageView* firstLeft) const {
+        if (t.colour.kind == ColourTeach::Kind::kClick && firstLeft)
+            return teachFromClick(*firstLeft, t.colour.click[0], t.colour.click[1]).model;
+        return modelOf(t.colour);
+    }
+
+#ifdef STEREOTRACK_HAVE_TRACK
+    // The tracker (src/track), one per camera: it segments the search windows itself
+    // and keeps identities through crossings of same-coloured targets. Targets of one
+    // colour_class share a class; at most kMaxClasses classes (else the per-class
+    // search of segmentGroup is used).
+    bool buildTrackers(const ImageView* firstLeft) {
+        std::vector<std::string> keys;
+        std::vector<int> classOf;
+        for (size_t i = 0; i < config_.targets.size(); ++i) {
+            const TargetConfig& t = config_.targets[i];
+            const std::string key = t.colourClass.empty() ? "#" + std::to_string(i) : t.colourClass;
+            const auto it = std::find(keys.begin(), keys.end(), key);
+            classOf.push_back(int(it - keys.begin()));
+            if (it == keys.end()) keys.push_back(key);
+        }
+        if (keys.size() > size_t(kMaxClasses)) return false;
+        for (int side = 0; side < 2; ++side) {
+            track::TrackerConfig tc;
+            tc.width = config_.cameras[size_t(side)].width;
+            tc.height = config_.cameras[size_t(side)].height;
+            tc.segmenter.maxWidth = tc.width;
+            tc.segmenter.maxHeight = tc.height;
+            tc.segmenter.maxLabels = kMaxLabels;
+            std::vector<bool> done(keys.size(), false);
+            tc.segmenter.classes.resize(keys.size());
+            for (size_t i = 0; i < config_.targets.size(); ++i) {
+                const TargetConfig& t = config_.targets[i];
+                const int c = classOf[i];
+                if (!done[size_t(c)]) {
+                    tc.segmenter.classes[size_t(c)].model = taughtModel(t, firstLeft);
+                    tc.segmenter.classes[size_t(c)].filter.minArea = t.minArea;
+                    done[size_t(c)] = true;
+                }
+                track::TargetSpec spec;
+                spec.name = t.name;
+                spec.colourClass = c;
+                // a click is where the target is in the first left frame
+                if (side == 0 && t.colour.kind == ColourTeach::Kind::kClick)
+                    spec.taught = track::Point2{double(t.colour.click[0]), double(t.colour.click[1])};
+                tc.targets.push_back(spec);
+            }
+            trackers_[size_t(side)] = std::make_unique<track::Tracker>(tc);
+        }
+        return true;
+    }
+
+    void trackPair(const ImageView& left, const ImageView& right, PoseBatch& out) {
+        std::array<PoseState, 2> stateOf[kMaxTargets];
+        std::array<float, 2> confidenceOf[kMaxTargets];
+        for (int side = 0; side < 2; ++side) {
+            const ImageView& image = side == 0 ? left : right;
+            for (const track::Observation& o : trackers_[size_t(side)]->update(image)) {
+                if (o.id < 0 || o.id >= out.count) continue;
+                TargetPose& p = out.targets[size_t(o.id)];
+                const bool measured = o.state == track::TargetState::kTracked;
+                const bool predicted = o.state == track::TargetState::kPredicted;
+                stateOf[o.id][size_t(side)] = measured ? (o.merged ? PoseState::kMerged : PoseState::kTracked)
+                                              : predicted ? PoseState::kPredicted : PoseState::kLost;
+                confidenceOf[o.id][size_t(side)] = o.confidence;
+                if (!measured && !predicted) continue;
+                (side == 0 ? p.seenLeft : p.seenRight) = measured;
+                (side == 0 ? p.left : p.right) = {float(o.position.x), float(o.position.y)};
+                // a blob cut by the border (radius from its expected area) has a biased centroid
+                const double r = std::sqrt(double(std::max<int64_t>(o.area, 1)) / M_PI);
+                clipped_[size_t(o.id)][size_t(side)] = o.position.x - r < 1 || o.position.y - r < 1 ||
+                                                        o.position.x + r > image.width - 2 ||
+                                                        o.position.y + r > image.height - 2;
+                ImageTrack& t = tracks_[size_t(o.id)][size_t(side)];
+                t.found = true;
+                t.cx = float(o.position.x);
+                t.cy = float(o.position.y);
+            }
+        }
+        for (int i = 0; i < out.count; ++i) {
+            TargetPose& p = out.targets[size_t(i)];
+            const auto& st = stateOf[i];
+            const bool l = st[0] != PoseState::kLost, r = st[1] != PoseState::kLost;
+            if (p.seenLeft && p.seenRight)
+                p.state = st[0] == PoseState::kMerged || st[1] == PoseState::kMerged ? PoseState::kMerged : PoseState::kTracked;
+            else if (l && r)
+                p.state = PoseState::kPredicted;
+            else if (p.seenLeft || p.seenRight)
+                p.state = PoseState::kAcquiring;
+            else
+                p.state = PoseState::kLost;
+            p.confidence = l && r ? std::min(confidenceOf[i][0], confidenceOf[i][1]) : 0.0f;
+            p.hasPosition = false;
+            // triangulated from measured or predicted centroids alike (state says which)
+            use_[size_t(i)] = {l, r};
+        }
+    }
+#endif
+
     void build(const ImageView* firstLeft) {
+#ifdef STEREOTRACK_HAVE_TRACK
+        if (buildTrackers(firstLeft)) {
+            groups_.push_back(Group{});  // marks "built"
+            return;
+        }
+#endif
         for (size_t first = 0; first < config_.targets.size(); first += kMaxClasses) {
             SegmenterConfig sc;
             sc.maxWidth = width_;
@@ -224,10 +341,7 @@ private:
             for (size_t i = first; i < std::min(config_.targets.size(), first + kMaxClasses); ++i) {
                 const TargetConfig& t = config_.targets[i];
                 ColourClass cls;
-                if (t.colour.kind == ColourTeach::Kind::kClick && firstLeft)
-                    cls.model = teachFromClick(*firstLeft, t.colour.click[0], t.colour.click[1]).model;
-                else
-                    cls.model = modelOf(t.colour);
+                cls.model = taughtModel(t, firstLeft);
                 cls.filter.minArea = t.minArea;
                 cls.filter.largestOnly = true;
                 sc.classes.push_back(cls);
@@ -246,6 +360,10 @@ private:
     std::vector<Group> groups_;
     std::vector<std::array<ImageTrack, 2>> tracks_;
     std::vector<std::array<bool, 2>> clipped_;  // blob touches the image border, per side
+    std::vector<std::array<bool, 2>> use_;      // centroid to triangulate from, per side
+#ifdef STEREOTRACK_HAVE_TRACK
+    std::array<std::unique_ptr<track::Tracker>, 2> trackers_;
+#endif
     BlobList blobs_{256};
 #ifdef STEREOTRACK_HAVE_STEREO
     std::unique_ptr<StereoTriangulator> triangulator_;
