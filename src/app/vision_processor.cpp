@@ -265,8 +265,12 @@ private:
                 track::TargetSpec spec;
                 spec.name = t.name;
                 spec.colourClass = c;
-                // a click is where the target is in the first left frame
-                if (side == 0 && t.colour.kind == ColourTeach::Kind::kClick)
+                // A click is where the target is in the first left frame: what tells
+                // same-coloured targets apart at the start. A target alone in its class
+                // is found by its colour in the whole frame instead (the tracker's taught
+                // start assumes a small blob and misses a near, large one).
+                const bool shared = std::count(classOf.begin(), classOf.end(), c) > 1;
+                if (side == 0 && shared && t.colour.kind == ColourTeach::Kind::kClick)
                     spec.taught = track::Point2{double(t.colour.click[0]), double(t.colour.click[1])};
                 tc.targets.push_back(spec);
             }
