@@ -68,7 +68,39 @@ private:
     uint64_t lastPair_ = 0;
 };
 
-class CanSink : public PoseSink {
+// What both transports send per batch: a heartbeat when due, FrameInfo and the targets
+// in the transport's layout, encoded into a fixed array (no allocation per batch).
+template <link::Layout kLayout>
+class ProtocolSink : public PoseSink {
+public:
+    int write(const PoseBatch& batch) override {
+        const int64_t now = monotonicNs();
+        size_t n = 0;
+        double fps = 0;
+        if (clock_.due(now, batch.pairSequence, fps)) messages_[n++] = heartbeat(clock_.counter++, batch, fps);
+        const size_t targets = toLinkPoses(batch, poses_);
+        const link::FramePoses frame{uint32_t(batch.leftSequence), batch.timestampNs, poses_.data(), targets, 0};
+        n += link::encodeFrame(frame, kLayout, now, messages_.data() + n, messages_.size() - n);
+        int result = 0;
+        for (size_t i = 0; i < n; ++i) {
+            const int r = send(messages_[i], now);
+            if (r < 0) result = r;
+        }
+        return result;
+    }
+    std::string_view name() const override { return name_; }
+
+protected:
+    virtual int send(const proto::Message& message, int64_t nowNs) = 0;
+    std::string name_;
+
+private:
+    HeartbeatClock clock_;
+    std::array<link::TargetPose, kMaxTargets> poses_{};
+    std::array<proto::Message, 1 + link::messagesFor(kLayout, kMaxTargets)> messages_{};
+};
+
+class CanSink : public ProtocolSink<link::Layout::kClassic> {
 public:
     int open(const CanOutputConfig& c) {
         link::CanConfig cc;
@@ -79,33 +111,14 @@ public:
         name_ = "can:" + c.interface;
         return transport_.open(cc);
     }
-    int write(const PoseBatch& batch) override {
-        const int64_t now = monotonicNs();
-        size_t n = 0;
-        double fps = 0;
-        if (clock_.due(now, batch.pairSequence, fps)) messages_[n++] = heartbeat(clock_.counter++, batch, fps);
-        const size_t targets = toLinkPoses(batch, poses_);
-        const link::FramePoses frame{uint32_t(batch.leftSequence), batch.timestampNs, poses_.data(), targets, 0};
-        n += link::encodeFrame(frame, link::Layout::kClassic, now, messages_.data() + n, messages_.size() - n);
-        int result = 0;
-        for (size_t i = 0; i < n; ++i) {
-            const int r = transport_.send(messages_[i], now);
-            if (r < 0) result = r;
-        }
-        return result;
-    }
-    std::string_view name() const override { return name_; }
     uint64_t dropped() const override { return transport_.counters().dropped; }
 
 private:
+    int send(const proto::Message& m, int64_t nowNs) override { return transport_.send(m, nowNs); }
     link::SocketCanTransport transport_;
-    std::string name_;
-    HeartbeatClock clock_;
-    std::array<link::TargetPose, kMaxTargets> poses_{};
-    std::array<proto::Message, 1 + link::messagesFor(link::Layout::kClassic, kMaxTargets)> messages_{};
 };
 
-class SerialSink : public PoseSink {
+class SerialSink : public ProtocolSink<link::Layout::kFd> {
 public:
     int open(const SerialOutputConfig& c, int adoptFd) {
         link::SerialConfig sc;
@@ -116,30 +129,11 @@ public:
         name_ = "serial:" + (c.device.empty() ? std::string("fd") : c.device);
         return adoptFd >= 0 ? port_.adopt(adoptFd, sc) : port_.open(sc);
     }
-    int write(const PoseBatch& batch) override {
-        const int64_t now = monotonicNs();
-        size_t n = 0;
-        double fps = 0;
-        if (clock_.due(now, batch.pairSequence, fps)) messages_[n++] = heartbeat(clock_.counter++, batch, fps);
-        const size_t targets = toLinkPoses(batch, poses_);
-        const link::FramePoses frame{uint32_t(batch.leftSequence), batch.timestampNs, poses_.data(), targets, 0};
-        n += link::encodeFrame(frame, link::Layout::kFd, now, messages_.data() + n, messages_.size() - n);
-        int result = 0;
-        for (size_t i = 0; i < n; ++i) {
-            const int r = port_.send(messages_[i]);
-            if (r < 0) result = r;
-        }
-        return result;
-    }
-    std::string_view name() const override { return name_; }
     uint64_t dropped() const override { return port_.counters().dropped; }
 
 private:
+    int send(const proto::Message& m, int64_t) override { return port_.send(m); }
     link::SerialPort port_;
-    std::string name_;
-    HeartbeatClock clock_;
-    std::array<link::TargetPose, kMaxTargets> poses_{};
-    std::array<proto::Message, 1 + link::messagesFor(link::Layout::kFd, kMaxTargets)> messages_{};
 };
 
 }  // namespace
