@@ -219,11 +219,20 @@ TEST(MemorySoak, ResidentSetWithinBudgetAndFlat) {
            seconds, (long long)pairs, (long long)(pairs - pairsAtWarm), (long long)warmRss, (long long)lastRss,
            (long long)maxRss, (unsigned long long)serialBytes.load(), haveCan ? "vcan0" : "not on this machine",
            last.c_str());
-    EXPECT_LE(maxRss, kBudgetKib);
-    // Flat: nothing grows per frame. Allocator and page-cache noise stays well below this.
-    EXPECT_LE(lastRss - warmRss, 512) << "resident set grew after warm-up";
-    // under emulation (the VM) a VGA pair takes ~30 ms instead of ~0.3 ms
-    EXPECT_GT(pairs - pairsAtWarm, haveCan ? 8 : 10 * (seconds - 2)) << "the pipeline hardly ran";
+#if defined(__SANITIZE_ADDRESS__)
+    // ASan's shadow memory and quarantine make the resident set meaningless; the run still
+    // checks the daemon for memory errors and leaks at exit.
+    constexpr bool kMeasured = false;
+#else
+    constexpr bool kMeasured = true;
+#endif
+    if (kMeasured) {
+        EXPECT_LE(maxRss, kBudgetKib);
+        // Flat: nothing grows per frame. Allocator and page-cache noise stays well below this.
+        EXPECT_LE(lastRss - warmRss, 512) << "resident set grew after warm-up";
+    }
+    // under emulation (the VM) or ASan a VGA pair takes ~30-60 ms instead of ~0.3 ms
+    EXPECT_GT(pairs - pairsAtWarm, haveCan || !kMeasured ? 8 : 10 * (seconds - 2)) << "the pipeline hardly ran";
     EXPECT_GT(serialBytes.load(), 0u);
     EXPECT_EQ(field(last, "unpaired"), 0);
     if (haveCan) {
