@@ -12,7 +12,7 @@ namespace st {
 
 // The daemon's configuration (/etc/stereotrack/stereotrackd.toml), validated as a whole
 // at start and at every SIGHUP. The TOML file documents every key: see
-// board/*/stereotrackd.toml and docs in src/app/README.md.
+// board/*/stereotrackd.toml (board/common has every key).
 
 enum class CameraKind : uint8_t { kV4l2, kLibcamera, kAravis, kReplay, kTestPattern };
 enum class Profile : uint8_t { kTrack, kServo, kMocap };

@@ -116,10 +116,11 @@ TEST(DaemonNotify, ReadyWatchdogStatusReloadAndStop) {
     const int64_t readyNs = sock.matchedNs();
 
     // Frames flow: a watchdog ping about every 100 ms (half of WATCHDOG_USEC).
-    sock.collect(800, got);
-    const int pets = count(got, "WATCHDOG=1", readyNs, readyNs + 800'000'000);
-    EXPECT_GE(pets, 3) << "watchdog pings while frames flow (about 8 expected)";
-    EXPECT_LE(pets, 10);
+    sock.collect(1000, got);
+    const int pets = count(got, "WATCHDOG=1", readyNs, readyNs + 1000'000'000);
+    // about 10 expected; a loaded machine stalling the pipeline for >100 ms skips some
+    EXPECT_GE(pets, 3) << "watchdog pings while frames flow (about 10 expected)";
+    EXPECT_LE(pets, 12);
     bool sawRunningStatus = false;
     for (const auto& m : got)
         if (m.text.rfind("STATUS=", 0) == 0 && m.text.find(" fps; latency p50 ") != std::string::npos &&
