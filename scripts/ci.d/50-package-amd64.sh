@@ -8,7 +8,7 @@ cmake --build --preset release -j"$(nproc)" --target stereotrackd stereotrack
 rm -f $build/stereotrack_*_amd64.deb
 (cd $build && cpack -G DEB >/dev/null)
 deb=$(ls $build/stereotrack_*_amd64.deb)
-dpkg-deb -I "$deb" | grep -q 'Architecture: amd64'
+[ "$(dpkg-deb -f "$deb" Architecture)" = amd64 ]
 if dpkg-query -W stereotrack >/dev/null 2>&1; then dpkg -P stereotrack >/dev/null; fi
 dpkg -i "$deb"
 trap 'dpkg -P stereotrack >/dev/null 2>&1 || true' EXIT

@@ -7,11 +7,11 @@ ninja -C $build stereotrackd stereotrack
 rm -f $build/stereotrack_*_arm64.deb
 (cd $build && cpack -G DEB >/dev/null)
 deb=$(ls $build/stereotrack_*_arm64.deb)
-dpkg-deb -I "$deb" | grep -q 'Architecture: arm64'
+[ "$(dpkg-deb -f "$deb" Architecture)" = arm64 ]
 scratch=$(mktemp -d)
 dpkg-deb -x "$deb" "$scratch"
 for program in usr/sbin/stereotrackd usr/bin/stereotrack; do
-  file "$scratch/$program" | grep -q 'ARM aarch64'
+  case "$(file "$scratch/$program")" in *'ARM aarch64'*) ;; *) exit 1 ;; esac
 done
 [ -f "$scratch/usr/lib/systemd/system/stereotrackd.service" ]
 [ -f "$scratch/etc/stereotrack/stereotrackd.toml" ]
