@@ -12,7 +12,7 @@ namespace st {
 
 // The daemon's configuration (/etc/stereotrack/stereotrackd.toml), validated as a whole
 // at start and at every SIGHUP. The TOML file documents every key: see
-// board/*/stereotrackd.toml and docs in src/app/README.md.
+// board/*/stereotrackd.toml (board/common has every key).
 
 enum class CameraKind : uint8_t { kV4l2, kLibcamera, kAravis, kReplay, kTestPattern };
 enum class Profile : uint8_t { kTrack, kServo, kMocap };
@@ -30,6 +30,12 @@ struct CameraConfig {
     int cpu = -1;       // CPU the capture thread is pinned to; -1: any
     int64_t frames = 0; // test-pattern and replay: frames to deliver, 0 = endless
     bool loop = false;  // replay: start over at the end
+    std::string pattern;  // replay folders: file name wildcard, e.g. "left_*.png"
+    bool preload = false; // replay: decode every frame at start (no file I/O per frame)
+    // realtime: replay and test pattern hand frames over at their frame rate; false: as
+    // fast as processing takes them, every frame (the CLI's replay, soak tests).
+    bool paced = true;
+    int discs = 5;        // test pattern: coloured discs rendered
 };
 
 // How a target's colour model is taught: from an RGB sample, from the pixel at a click
@@ -48,6 +54,9 @@ struct TargetConfig {
     std::string name;
     ColourTeach colour;
     int minArea = 12;  // pixels; smaller blobs are noise
+    // Targets naming the same class share one colour model (the first one's): the
+    // tracker then keeps them apart by motion, e.g. two hands of the same skin colour.
+    std::string colourClass;
 };
 
 struct CanOutputConfig {
