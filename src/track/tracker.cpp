@@ -22,6 +22,7 @@ struct TargetTrack {
     double boxWidth = 0, boxHeight = 0;  // blob bounding box while isolated
     Rect window;
     OutlineTemplate outline;
+    bool outlineWhole = false;  // the outline was taken from a blob inside the frame
     int unseen = 0;
     float confidence = 0;
     bool merged = false;
@@ -66,6 +67,9 @@ struct Tracker::Impl {
         return int64_t(config.maxWindowFraction * double(config.width) * double(config.height));
     }
     Rect frameRect() const { return {0, 0, config.width, config.height}; }
+    bool insideFrame(const Rect& r) const {
+        return r.x > 0 && r.y > 0 && r.right() < config.width && r.bottom() < config.height;
+    }
 
     void predict(TargetTrack& t) {
         // Eq. 3 (k-frame average) while the last positions were not measured alone:
@@ -231,6 +235,7 @@ void Tracker::Impl::resetTarget(TargetTrack& t, Point2 p, double area) {
     t.confidence = 1;
     t.collapsed = false;
     t.outline.clear();
+    t.outlineWhole = false;
 }
 
 void Tracker::Impl::accept(TargetTrack& t, Point2 p, float confidence, bool merged) {
@@ -267,17 +272,21 @@ void Tracker::Impl::measureGroup(int j) {
         const bool boxed = t.boxWidth <= 0 || config.mergeAreaRatio > 1e6 ||
                            (b.bbox.width <= t.boxWidth + 2.5 && b.bbox.height <= t.boxHeight + 2.5);
         // Cut by the frame's edge: the blob's centroid is off, the visible outline is not.
-        const Rect f = frameRect();
-        const bool inside = b.bbox.x > f.x && b.bbox.y > f.y && b.bbox.right() < f.right() && b.bbox.bottom() < f.bottom();
-        const bool sized =
-            ratio <= config.mergeAreaRatio && ratio >= config.partialAreaRatio && boxed && inside;
+        const bool inside = insideFrame(b.bbox);
+        // (Unless the outline itself was taken from a cut blob: then it is no better.)
+        const bool cutWithoutOutline = !inside && !t.outlineWhole;
+        const bool sized = (ratio <= config.mergeAreaRatio && ratio >= config.partialAreaRatio && boxed && inside) ||
+                           (cutWithoutOutline && ratio <= config.mergeAreaRatio && ratio > 1.0);  // entering the view
         if (!t.sizeKnown) t.area = double(b.area);
         // Smaller but showing its whole outline (moving away from the camera): alone.
         bool whole = false;
         if (!sized && ratio < 1 && boxed && inside && t.outline.valid()) {
             edges.clear();
             collectEdges(mask, b.cls, inflate(b.bbox, 1), edges);
-            whole = matchOutline(t.outline, edges, t.predicted, 6).support >= 0.85;
+            // Moving away shrinks the blob about its centre: the centroid stays where it
+            // was predicted. A prop or the frame's edge cutting it off moves the centroid.
+            const bool shrunkInPlace = std::hypot(b.cx - t.predicted.x, b.cy - t.predicted.y) < 0.6;
+            whole = shrunkInPlace || matchOutline(t.outline, edges, t.predicted, 6).support >= 0.85;
         }
         if (sized || whole || !t.outline.valid() || !t.sizeKnown) {
             t.sizeKnown = true;
@@ -293,6 +302,7 @@ void Tracker::Impl::measureGroup(int j) {
             t.boxWidth += 0.5 * (b.bbox.width - t.boxWidth);
             t.boxHeight += 0.5 * (b.bbox.height - t.boxHeight);
             t.outline.build(mask, b.cls, b.bbox, {b.cx, b.cy}, scratch);
+            t.outlineWhole = inside;
             if (t.collapsed) ++stats.splits;
             t.collapsed = false;
             return;
@@ -459,7 +469,7 @@ void Tracker::Impl::measure() {
         a.cls = t.spec.colourClass;
         a.predicted = t.predicted;
         a.radius = std::max(t.radius, 2.0);
-        a.area = std::max(t.area, 4.0);
+        a.area = t.sizeKnown ? std::max(t.area, 4.0) : 0.0;  // 0: size not known, not scored
         // A reversal lands up to twice the frame's motion from the prediction.
         a.gate = (t.initialised && t.state != TargetState::kLost)
                      ? std::hypot(t.velocity.x, t.velocity.y) + std::hypot(t.reach.x, t.reach.y) + 1.5 * a.radius +
@@ -501,7 +511,7 @@ void Tracker::Impl::reacquire(bool fullFrame) {
         for (size_t j = 0; j < blobs.size(); ++j) {
             const Blob& b = blobs[j];
             if (claimed[j] || b.cls != t.spec.colourClass) continue;
-            if (t.initialised) {
+            if (t.initialised && t.sizeKnown) {
                 const double ratio = double(b.area) / std::max(t.area, 1.0);
                 if (ratio < 0.4 || ratio > 2.5) continue;
             }
@@ -516,6 +526,7 @@ void Tracker::Impl::reacquire(bool fullFrame) {
         const Blob& b = blobs[size_t(best)];
         resetTarget(t, {b.cx, b.cy}, double(b.area));
         t.outline.build(mask, b.cls, b.bbox, {b.cx, b.cy}, scratch);
+        t.outlineWhole = insideFrame(b.bbox);
     }
 }
 
@@ -625,6 +636,7 @@ bool Tracker::Impl::tpose(const ImageView& frame) {
         const Blob& b = blobs[size_t(j)];
         resetTarget(targets[size_t(i)], {b.cx, b.cy}, double(b.area));
         targets[size_t(i)].outline.build(mask, b.cls, b.bbox, {b.cx, b.cy}, scratch);
+        targets[size_t(i)].outlineWhole = insideFrame(b.bbox);
     }
     return true;
 }

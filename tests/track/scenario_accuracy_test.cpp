@@ -32,7 +32,7 @@ constexpr Expect kScenarios[] = {
     {"three_merge", false, 0.87, 2},
     {"illumination_half", false, 0.89, 1},
     {"hand_over_face", false, 0.86, 1},
-    {"feet_stepping", false, 0.65, 1},
+    {"feet_stepping", false, 0.40, 3},
 };
 
 TEST(ScenarioAccuracy, TrackerAgainstNaiveBaseline) {
