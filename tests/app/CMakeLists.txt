@@ -41,5 +41,5 @@ if(COMMAND st_add_vm_test AND NOT CMAKE_CROSSCOMPILING)
   st_add_vm_test(app_memory_vm_test COMMAND $<TARGET_FILE:app_memory_test>
     MODULES vcan can_raw
     SETUP "ip link add dev vcan0 type vcan && ip link set vcan0 up"
-    TIMEOUT 120)
+    TIMEOUT 180)
 endif()

@@ -181,6 +181,15 @@ TEST(MemorySoak, ResidentSetWithinBudgetAndFlat) {
     }
     test::ChildProcess daemon({STEREOTRACKD_PATH, "--config", (dir / "soak.toml").string()}, {},
                               (dir / "daemon.err").string());
+    // Start-up (loading libraries, the calibration, the first frames) is not what is
+    // measured, and under emulation on a loaded host it takes seconds: the clock starts
+    // with the daemon's first status file.
+    for (const int64_t until = monotonicNs() + 90'000'000'000LL;
+         !fs::exists(dir / "status.json") && monotonicNs() < until;) {
+        ASSERT_EQ(daemon.wait(0), -1) << "stereotrackd exited: " << daemon.stderrText();
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        if (haveCan) can.drain();
+    }
     const int64_t start = monotonicNs();
     const int64_t warm = start + 2'000'000'000LL;
     const int64_t end = start + int64_t(seconds) * 1'000'000'000LL;
