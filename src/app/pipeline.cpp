@@ -316,6 +316,7 @@ PipelineStats Pipeline::stats() const {
     s.latencyMaxNs = latency_.maxNs();
     s.latencySamples = latency_.count();
     s.residentKib = residentKib();
+    s.finished = finished_.load(std::memory_order_acquire);
     s.processP50Ns = processTime_.quantileNs(0.5);
     s.processP99Ns = processTime_.quantileNs(0.99);
     return s;
@@ -350,7 +351,7 @@ std::string statusLine(const PipelineStats& now, const PipelineStats& before, do
     if (now.batchesOut == before.batchesOut) {
         snprintf(text, sizeof text, "no frames (%s%s); pairs %llu, drops %llu",
                  now.cameras[0].deviceLost || now.cameras[1].deviceLost ? "camera lost" : "waiting",
-                 !now.cameras[0].running || !now.cameras[1].running ? ", end of stream" : "",
+                 now.finished ? ", end of stream" : "",
                  (unsigned long long)now.pairs, (unsigned long long)framesDropped(now));
     } else {
         snprintf(text, sizeof text, "%.1f fps; latency p50 %.2f ms p99 %.2f ms; drops %llu; unpaired %llu",

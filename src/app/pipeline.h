@@ -80,6 +80,7 @@ struct PipelineStats {
     int64_t processP50Ns = 0, processP99Ns = 0;
     uint64_t latencySamples = 0;
     int64_t residentKib = -1;      // the process's resident set (/proc/self/statm)
+    bool finished = false;         // finite inputs ended and every pair was written out
 };
 
 // The process's resident set in KiB, -1 if /proc is not there.

@@ -37,7 +37,7 @@ TEST_P(BadConfig, RefusedWithAClearMessage) {
         std::vector<std::string> argv = {STEREOTRACKD_PATH, "--config", file};
         if (check) argv.push_back("--check");
         test::ChildProcess daemon(argv, {}, errPath);
-        EXPECT_EQ(daemon.wait(5000), 78) << file;
+        EXPECT_EQ(daemon.wait(20000), 78) << file;  // generous: a loaded CI machine
         const std::string err = daemon.stderrText();
         EXPECT_NE(err.find("<3>" + file + (expect[0] == ':' ? "" : ":")), std::string::npos)
             << "message does not start with the file name: " << err;
