@@ -342,8 +342,15 @@ void ClassifyRow(const CompiledClass* classesIn, int count, const RowInput& in, 
     const int words = (in.width + 63) / 64;
     // The tail writes only its own bytes; the rest of the last word must read zero.
     for (int k = 0; k < count; ++k) out[k][words - 1] = 0;
-    CompiledClass classes[kMaxClasses];  // local copy: stores to the rows cannot alias it
-    std::memcpy(classes, classesIn, sizeof(CompiledClass) * size_t(count));
+    // A local copy, so that stores to the rows cannot alias the models; left
+    // uninitialised past `count` (default-initialising all eight cost more than a
+    // 64-pixel row's classification).
+    union LocalClasses {
+        LocalClasses() {}
+        CompiledClass c[kMaxClasses];
+    } local;
+    std::memcpy(local.c, classesIn, sizeof(CompiledClass) * size_t(count));
+    const CompiledClass* classes = local.c;
     const BitWriter w{out, count};
     // Whole vectors straight from the row; the tail from a zero-padded copy.
     alignas(64) uint8_t buf0[HWY_MAX_BYTES * 3], buf1[HWY_MAX_BYTES];
