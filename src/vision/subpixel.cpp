@@ -80,6 +80,15 @@ bool refine(const ImageView& image, const ClassMask& mask, int cls, int dx, int 
         den += int64_t(axis[i]) * axis[i];
     }
     if (den < 64) return false;  // under 8 levels of contrast the coverage is noise
+    // Bayer: a cell's colour mixes four sites (R at one corner, B at the opposite one),
+    // so coverage from it is biased towards the corner of the dominant channel (~0.4 px
+    // on a red disc). Each pixel's own sample instead gives its own coverage along that
+    // channel, alpha = (v - C_out) / (C_in - C_out), in units of den: den / axis is a
+    // per-channel constant. Channels under 16 levels of contrast fall back to the cell.
+    [[maybe_unused]] int64_t siteScale[3] = {0, 0, 0};  // den / axis[ch], 0: use the cell
+    if constexpr (isBayer(F))
+        for (int i = 0; i < 3; ++i)
+            if (std::abs(axis[i]) >= 16) siteScale[i] = den / axis[i];
 
     // Start from every set pixel at full weight (the blob's own moments), then correct
     // the edge band: set pixels there weigh alpha instead of 1, clear ones alpha.
@@ -107,9 +116,20 @@ bool refine(const ImageView& image, const ClassMask& mask, int cls, int dx, int 
                 band &= band - 1;
                 const int x = 64 * i + b;
                 if (!hasColour(image, x, y)) continue;
-                const Rgb c = colour(x, y);
-                const int64_t dot = int64_t(c.r - cout[0]) * axis[0] + int64_t(c.g - cout[1]) * axis[1] +
-                                    int64_t(c.b - cout[2]) * axis[2];
+                int64_t dot;
+                int ch = -1;
+                if constexpr (isBayer(F)) {
+                    const int site = (y & 1) * 2 + (x & 1);
+                    ch = site == bayerRedSite(F) ? 0 : site == bayerBlueSite(F) ? 2 : 1;
+                    if (!siteScale[ch]) ch = -1;
+                }
+                if (ch >= 0) {
+                    dot = int64_t(image.row(y)[x] - cout[ch]) * siteScale[ch];
+                } else {
+                    const Rgb c = colour(x, y);
+                    dot = int64_t(c.r - cout[0]) * axis[0] + int64_t(c.g - cout[1]) * axis[1] +
+                          int64_t(c.b - cout[2]) * axis[2];
+                }
                 const int64_t alpha = std::clamp<int64_t>(dot, 0, den);
                 const int64_t delta = alpha - ((self >> b & 1) ? den : 0);
                 dw += delta, dwx += delta * x, dwy += delta * y;
