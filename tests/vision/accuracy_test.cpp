@@ -129,9 +129,11 @@ TEST(CentroidAccuracy, RenderedDiscs) {
                 const AccuracyRow a = centroidAccuracy(r, sigma, f, 200);
                 std::printf("%-7s %6.0f  %11.0f  %14.4f  %10.4f\n", name(f).data(), a.radius, a.sigma, a.rms,
                             a.worst);
-                if (f == PixelFormat::kRgb24) {
-                    EXPECT_LE(a.rms, sigma > 0 ? 0.2 : 0.05) << "r=" << r << " sigma=" << sigma;
-                }
+                // The acceptance bounds on full-colour and Bayer pixels; 4:2:2 shares one
+                // chroma sample between two pixels, which leaves up to 0.085 px on small
+                // discs without noise (docs/ACCURACY.md), so it is held to 0.1 there.
+                const double bound = sigma > 0 ? 0.2 : f == PixelFormat::kYuyv ? 0.1 : 0.05;
+                EXPECT_LE(a.rms, bound) << name(f) << " r=" << r << " sigma=" << sigma;
             }
 }
 
