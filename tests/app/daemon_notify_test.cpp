@@ -116,10 +116,11 @@ TEST(DaemonNotify, ReadyWatchdogStatusReloadAndStop) {
     const int64_t readyNs = sock.matchedNs();
 
     // Frames flow: a watchdog ping about every 100 ms (half of WATCHDOG_USEC).
-    sock.collect(800, got);
-    const int pets = count(got, "WATCHDOG=1", readyNs, readyNs + 800'000'000);
-    EXPECT_GE(pets, 3) << "watchdog pings while frames flow (about 8 expected)";
-    EXPECT_LE(pets, 10);
+    sock.collect(1000, got);
+    const int pets = count(got, "WATCHDOG=1", readyNs, readyNs + 1000'000'000);
+    // about 10 expected; a loaded machine stalling the pipeline for >100 ms skips some
+    EXPECT_GE(pets, 3) << "watchdog pings while frames flow (about 10 expected)";
+    EXPECT_LE(pets, 12);
     bool sawRunningStatus = false;
     for (const auto& m : got)
         if (m.text.rfind("STATUS=", 0) == 0 && m.text.find(" fps; latency p50 ") != std::string::npos &&
@@ -133,17 +134,23 @@ TEST(DaemonNotify, ReadyWatchdogStatusReloadAndStop) {
     daemon.signal(SIGHUP);
     EXPECT_TRUE(sock.waitFor("RELOADING=1", 2000, got));
     EXPECT_TRUE(sock.waitFor("READY=1", 2000, got));
-    sock.collect(300, got);
     {
-        std::ifstream in(poses);
+        // Poll rather than sleep a fixed time: on a loaded machine the first pair with the
+        // new target may take a while.
         std::string line, last;
         int lines = 0, withGreen = 0;
         bool firstIsPairZero = false;
-        while (std::getline(in, line)) {
-            if (lines == 0) firstIsPairZero = line.rfind("{\"pair\":0,", 0) == 0;
-            ++lines;
-            if (line.find("\"name\":\"green\"") != std::string::npos) ++withGreen;
-            last = line;
+        for (const int64_t until = monotonicNs() + 5'000'000'000LL; withGreen == 0 && monotonicNs() < until;) {
+            sock.collect(50, got);
+            std::ifstream in(poses);
+            lines = withGreen = 0;
+            while (std::getline(in, line)) {
+                if (lines == 0) firstIsPairZero = line.rfind("{\"pair\":0,", 0) == 0;
+                if (!line.empty() && line.back() != '}') break;  // being written
+                ++lines;
+                if (line.find("\"name\":\"green\"") != std::string::npos) ++withGreen;
+                last = line;
+            }
         }
         EXPECT_TRUE(firstIsPairZero);
         EXPECT_GT(withGreen, 0) << "reloaded target not in the output";
