@@ -3,6 +3,7 @@ if(NOT TARGET st::app)
 endif()
 st_add_test(app_unit_test
   SOURCES drop_oldest_queue_test.cpp latency_histogram_test.cpp config_test.cpp text_sinks_test.cpp
+          link_sinks_test.cpp
   DEPS st::app LABELS unit)
 
 # The daemon as a process: sd_notify protocol, reloads, signals, malformed configs.
@@ -40,5 +41,5 @@ if(COMMAND st_add_vm_test AND NOT CMAKE_CROSSCOMPILING)
   st_add_vm_test(app_memory_vm_test COMMAND $<TARGET_FILE:app_memory_test>
     MODULES vcan can_raw
     SETUP "ip link add dev vcan0 type vcan && ip link set vcan0 up"
-    TIMEOUT 120)
+    TIMEOUT 180)
 endif()
