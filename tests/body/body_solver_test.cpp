@@ -60,8 +60,10 @@ TEST(BodySolver, RoundTripOfAsymmetricPosesIsWithinTolerance) {
             ASSERT_NEAR(boneLength(out, Joint(j)), boneLength(sample.truth, Joint(j)), 1e-9);
         if (!out.connected()) continue;
         ++connected;
+        // 10 um: aarch64's fused multiply-adds leave up to 2.6 um on near-straight limbs
+        // (measured under qemu-aarch64); x86 stays below 1 um.
         for (int e = 0; e < kEffectorCount; ++e)
-            ASSERT_LT((out[jointOf(Effector(e))] - sample.effectors.position[e]).norm(), 1e-6);
+            ASSERT_LT((out[jointOf(Effector(e))] - sample.effectors.position[e]).norm(), 1e-5);
         for (Joint j : {Joint::kNeck, Joint::kPelvis, Joint::kLeftShoulder, Joint::kRightShoulder,
                         Joint::kLeftElbow, Joint::kRightElbow, Joint::kLeftHip, Joint::kRightHip,
                         Joint::kLeftKnee, Joint::kRightKnee})
