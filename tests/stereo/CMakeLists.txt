@@ -49,7 +49,7 @@ endif()
 
 # 3-D accuracy on the renderer's sequences (src/render, from the track engineer); built
 # once the renderer is in the tree.
-if(TARGET st::render AND TARGET st::vision)
+if(TARGET st::render AND TARGET st::vision AND TARGET st::track)
   st_add_test(stereo_accuracy_test SOURCES stereo_accuracy_test.cpp
-              DEPS st::stereo st::render st::vision LABELS accuracy TIMEOUT 300)
+              DEPS st::stereo st::render st::vision st::track LABELS accuracy TIMEOUT 300)
 endif()
