@@ -109,7 +109,11 @@ bool FakeGigeRig::enterPrivateNetwork(std::string& why) {
 FakeGigeRig::~FakeGigeRig() {
     for (Camera& c : cameras_) {
         stopProcess(c.fake);
-        stopProcess(c.holder);  // its namespace, and with it the veth pair, goes away
+        // Deleting one end removes the pair now; the holder's namespace alone would take
+        // it down later, from a kernel work queue, and the next rig's "ip link add" of
+        // the same name then fails with "File exists" (seen in CI).
+        run({"ip", "link", "del", "st-gv" + std::to_string(c.index)});
+        stopProcess(c.holder);
     }
 }
 
