@@ -369,7 +369,7 @@ void CameraFrame::castCentres(uint8_t* labels, int labelStride, bool colour) {
         for (int k = rowFirst_[y]; k < rowFirst_[y + 1]; ++k) {
             for (int x = spans_[k].first; x <= spans_[k].second; ++x) {
                 uint32_t hit = 0;
-                Eigen::Vector3d normal;
+                Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // set by nearest() on a hit; armhf GCC cannot see that
                 const int best = nearest(mid_.data(), candidatesAt(x, y), x, y, normal, &hit);
                 for (uint32_t m = hit; m; m &= m - 1) ++silhouette_[std::countr_zero(m)];
                 if (std::popcount(hit) > 1)
@@ -494,7 +494,7 @@ void CameraFrame::supersampleEdges(Image& out) const {
                 double rad[3] = {0, 0, 0};
                 int hits = 0;
                 for (int s = 0; s < ns_; ++s) {
-                    Eigen::Vector3d normal;
+                    Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // set by nearest() on a hit; armhf GCC cannot see that
                     const int best = nearest(&placed_[size_t(s) * n_], candidates, x - 0.5 + in_.samples[s][0],
                                              y - 0.5 + in_.samples[s][1], normal);
                     if (best >= 0) {
