@@ -8,12 +8,13 @@
 
 namespace st {
 
-// The processing stage as far as the landed stages reach: the vision stage's Segmenter
-// finds each target's colour class in both images (largest blob per class), giving its
-// centroid in each camera, its state (tracked when seen in both, acquiring when in one,
-// lost) and a confidence. 3-D positions come with the stereo stage's triangulator and
-// identities through crossings with the tracker; until they are wired in, position
-// stays null in the output rather than being guessed.
+// The processing stage: one track::Tracker per camera finds the targets in their search
+// windows and keeps identities through crossings of same-coloured targets; the stereo
+// stage's triangulator turns each target's two centroids into metres in the left camera
+// frame. Built without the tracker, the vision stage's Segmenter finds each target's
+// colour class (largest blob per class) instead. A target without a valid stereo fix
+// (seen in one image, cut by the border, refused by the epipolar/depth gate) has no
+// position in the output rather than a guessed one.
 // Returns nullptr (and sets `error`) when a colour model cannot be built.
 std::unique_ptr<PairProcessor> makeVisionProcessor(const Config& config, std::string& error);
 
