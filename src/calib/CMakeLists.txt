@@ -7,7 +7,7 @@ endif()
 find_package(ZLIB REQUIRED)
 st_add_library(calib
   SOURCES calibration_pattern.cpp image_pairs.cpp stereo_calibrator.cpp live_capture.cpp
-          progress_bar.cpp
+          progress_bar.cpp calibrate_command.cpp
   DEPS st::stereo st::capture ${OpenCV_LIBS}
   PRIVATE_DEPS ZLIB::ZLIB)
 add_executable(st-calibrate st_calibrate_main.cpp)
