@@ -16,7 +16,7 @@ st_add_library(app
 target_include_directories(stereotrack_app PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # Stages are wired in as they exist in the tree.
 if(TARGET st::vision)
-  target_sources(stereotrack_app PRIVATE vision_processor.cpp)
+  target_sources(stereotrack_app PRIVATE vision_processor.cpp taught_colour.cpp teach_command.cpp)
   target_link_libraries(stereotrack_app PRIVATE st::vision)
   target_compile_definitions(stereotrack_app PRIVATE STEREOTRACK_HAVE_VISION)
   if(TARGET st::track)
@@ -75,4 +75,13 @@ install(TARGETS stereotrackd RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR} COMPON
 
 add_executable(stereotrack stereotrack.cpp)
 target_link_libraries(stereotrack PRIVATE st::app stereotrack_build_flags)
+if(TARGET st::vision AND TARGET st::replay)
+  target_link_libraries(stereotrack PRIVATE st::vision st::replay)
+  target_compile_definitions(stereotrack PRIVATE STEREOTRACK_HAVE_TEACH)
+endif()
+if(TARGET st::calib)
+  # calibration runs where OpenCV is (the host); the board only loads the files
+  target_link_libraries(stereotrack PRIVATE st::calib)
+  target_compile_definitions(stereotrack PRIVATE STEREOTRACK_HAVE_CALIB)
+endif()
 install(TARGETS stereotrack RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)

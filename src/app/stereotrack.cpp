@@ -28,6 +28,13 @@
 #include "app/text_sinks.h"
 #include "app/version.h"
 #include "core/clock.h"
+#ifdef STEREOTRACK_HAVE_CALIB
+#include "calib/calibrate_command.h"
+#endif
+#ifdef STEREOTRACK_HAVE_TEACH
+#include "app/teach_command.h"
+#include "capture/image_file_decoder.h"
+#endif
 
 namespace {
 
@@ -528,7 +535,67 @@ int cmdRecord(const Args& a) {
     return 0;
 }
 
-int cmdNotYet(const char* name, const Args& a, const char* what) {
+#ifdef STEREOTRACK_HAVE_TEACH
+// Teaches colour models from clicks on an image (e.g. the first left frame of a
+// recording) and prints them as [[target]] tables for the configuration.
+int cmdTeach(const Args& a) {
+    if (a.help || a.positional.size() < 2) {
+        puts("usage: stereotrack teach IMAGE NAME=X,Y [NAME=X,Y ...]\n"
+             "Teaches one colour model per target from the pixels around its click position in\n"
+             "IMAGE (any format the replay source reads: PNG, JPEG, PPM, ...), each against the\n"
+             "other targets' colours, checks that the model finds a blob at the click, and prints\n"
+             "[[target]] tables to paste into stereotrackd.toml. Exit status 1 when a model finds\n"
+             "nothing at its click.");
+        return a.help ? 0 : kExitUsage;
+    }
+    std::vector<st::TeachClick> clicks;
+    for (size_t i = 1; i < a.positional.size(); ++i) {
+        const std::string& arg = a.positional[i];
+        const size_t eq = arg.find('=');
+        st::TeachClick c;
+        char tail = 0;
+        if (eq == std::string::npos || eq == 0 ||
+            sscanf(arg.c_str() + eq + 1, "%d,%d%c", &c.x, &c.y, &tail) != 2) {
+            fprintf(stderr, "stereotrack teach: '%s': expected NAME=X,Y (pixels in IMAGE)\n", arg.c_str());
+            return kExitUsage;
+        }
+        c.name = arg.substr(0, eq);
+        clicks.push_back(c);
+    }
+    const std::string& path = a.positional[0];
+    auto decoder = st::makeImageFileDecoder();
+    st::ImageFileInfo info;
+    std::string error;
+    st::Image image;
+    if (decoder->probe(path, info, error) == 0) {
+        image = st::Image(info.width, info.height, info.format);
+        if (decoder->decode(path, info, image, error) != 0) info.width = 0;
+    } else {
+        info.width = 0;
+    }
+    if (info.width == 0) {
+        fprintf(stderr, "stereotrack teach: %s\n", error.c_str());
+        return 1;
+    }
+    try {
+        const auto taught = st::teachTargets(image.view(), clicks);
+        fputs(st::targetsToml(taught, path).c_str(), stdout);
+        int missing = 0;
+        for (const auto& t : taught)
+            if (!t.found) {
+                fprintf(stderr, "stereotrack teach: %s: the taught colour finds no blob at (%d, %d)\n",
+                        t.click.name.c_str(), t.click.x, t.click.y);
+                ++missing;
+            }
+        return missing ? 1 : 0;
+    } catch (const std::exception& e) {
+        fprintf(stderr, "stereotrack teach: %s\n", e.what());
+        return kExitUsage;
+    }
+}
+#endif
+
+[[maybe_unused]] int cmdNotYet(const char* name, const Args& a, const char* what) {
     if (a.help) {
         printf("usage: stereotrack %s ...\n%s\n", name, what);
         return 0;
@@ -545,6 +612,22 @@ int main(int argc, char** argv) {
         return argc < 2 ? kExitUsage : 0;
     }
     const std::string command = argv[1];
+    if (command == "calibrate") {
+        // its own options (flags and values mixed): parsed by the calibrate command
+        for (int i = 2; i < argc; ++i)
+            if (!strcmp(argv[i], "--version")) {
+                printf("stereotrack %s\n", st::kVersion);
+                return 0;
+            }
+#ifdef STEREOTRACK_HAVE_CALIB
+        return st::runCalibrateCommand("stereotrack calibrate", argc - 2, argv + 2);
+#else
+        Args none;
+        none.help = argc > 2 && (!strcmp(argv[2], "--help") || !strcmp(argv[2], "-h"));
+        return cmdNotYet("calibrate", none, "calibration needs OpenCV; this build has none (calibrate on the host "
+                                            "and copy the file to the board)");
+#endif
+    }
     Args args;
     if (!parseArgs(argc, argv, 2, {"help", "version", "serial-pty"}, args)) return kExitUsage;
     if (command == "--version" || args.options.count("version")) {
@@ -556,10 +639,11 @@ int main(int argc, char** argv) {
     if (command == "replay") return cmdReplay(args);
     if (command == "check-config") return cmdCheckConfig(args);
     if (command == "bench") return cmdBench(args);
-    if (command == "teach")
-        return cmdNotYet("teach", args, "colour models need the vision stage's colour classes");
-    if (command == "calibrate")
-        return cmdNotYet("calibrate", args, "needs the stereo stage's calibration");
+#ifdef STEREOTRACK_HAVE_TEACH
+    if (command == "teach") return cmdTeach(args);
+#else
+    if (command == "teach") return cmdNotYet("teach", args, "this build has no vision stage or image reader");
+#endif
     if (command == "record") return cmdRecord(args);
     fprintf(stderr, "stereotrack: unknown command '%s'\n%s", command.c_str(), kUsage);
     return kExitUsage;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "app/taught_colour.h"
 #include "app/test_pattern_source.h"
 #include "vision/segmenter.h"
 #include "vision/teach.h"
@@ -20,27 +21,6 @@
 
 namespace st {
 namespace {
-
-ColourModel modelOf(const ColourTeach& c) {
-    switch (c.kind) {
-        case ColourTeach::Kind::kHsi: {
-            // config: degrees and 0..1; vision: OpenCV's HSV_FULL scale (hue 0..255)
-            HueWindow w;
-            w.hueLo = uint8_t(int(c.hue[0] * 256.0 / 360.0) & 255);
-            w.hueHi = uint8_t(int(c.hue[1] * 256.0 / 360.0) & 255);
-            w.satMin = uint8_t(std::max(1.0, c.saturation[0] * 255.0));
-            w.valMin = uint8_t(c.intensity[0] * 255.0);
-            w.valMax = uint8_t(c.intensity[1] * 255.0);
-            return w;
-        }
-        default: {
-            RgbDistance d;
-            d.centre = Rgb{uint8_t(c.rgb[0]), uint8_t(c.rgb[1]), uint8_t(c.rgb[2])};
-            d.radius = uint16_t(c.tolerance);
-            return d;
-        }
-    }
-}
 
 #ifdef STEREOTRACK_HAVE_STEREO
 // The ideal rig the test pattern renders (no file: the built-in demo sequence).
@@ -226,7 +206,7 @@ private:
     ColourModel taughtModel(const TargetConfig& t, const ImageView* firstLeft) const {
         if (t.colour.kind == ColourTeach::Kind::kClick && firstLeft)
             return teachFromClick(*firstLeft, t.colour.click[0], t.colour.click[1]).model;
-        return modelOf(t.colour);
+        return colourModelOf(t.colour);
     }
 
 #ifdef STEREOTRACK_HAVE_TRACK
@@ -280,8 +260,13 @@ private:
     }
 
     void trackPair(const ImageView& left, const ImageView& right, PoseBatch& out) {
+        // a target the tracker says nothing about this frame counts as lost
         std::array<PoseState, 2> stateOf[kMaxTargets];
         std::array<float, 2> confidenceOf[kMaxTargets];
+        for (int i = 0; i < out.count; ++i) {
+            stateOf[i] = {PoseState::kLost, PoseState::kLost};
+            confidenceOf[i] = {0.0f, 0.0f};
+        }
         for (int side = 0; side < 2; ++side) {
             const ImageView& image = side == 0 ? left : right;
             for (const track::Observation& o : trackers_[size_t(side)]->update(image)) {

@@ -17,11 +17,13 @@ add_dependencies(app_daemon_test stereotrackd)
 st_add_test(app_cli_test SOURCES cli_test.cpp DEPS st::core LABELS integration TIMEOUT 120)
 target_compile_definitions(app_cli_test PRIVATE
   STEREOTRACK_CLI_PATH="$<TARGET_FILE:stereotrack>"
-  STEREOTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  STEREOTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  STEREOTRACK_OPENCV_SAMPLES="${STEREOTRACK_OPENCV_SAMPLES}")
 add_dependencies(app_cli_test stereotrack)
 
 if(TARGET st::vision)
-  st_add_test(app_vision_processor_test SOURCES vision_processor_test.cpp DEPS st::app LABELS unit)
+  st_add_test(app_vision_processor_test SOURCES vision_processor_test.cpp taught_colour_test.cpp
+    DEPS st::app st::vision LABELS unit)
   if(TARGET st::stereo)
     target_compile_definitions(app_vision_processor_test PRIVATE STEREOTRACK_HAVE_STEREO)
   endif()

@@ -1,6 +1,8 @@
 // The stereotrack command-line tool as a user runs it.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 
@@ -192,6 +194,93 @@ TEST(Cli, ReplayRunsAFiniteConfigToTheEnd) {
     EXPECT_EQ(live.code, 2);
     EXPECT_NE(live.err.find("replay needs finite inputs"), std::string::npos) << live.err;
     fs::remove_all(dir);
+}
+
+// The calibrate command is st-calibrate's (tested against OpenCV's stereo_calib in
+// calibration_test) inside the CLI: checking a file and refusing bad options here.
+TEST(Cli, CalibrateChecksFilesAndNamesItselfInErrors) {
+    const std::string rig = STEREOTRACK_SOURCE_DIR "/tests/app/selftest/rig.yml";
+    const auto runs = runAll({{"calibrate", "--check", rig, "--size", "640x480"},
+                              {"calibrate", "--check", rig, "--size", "320x240"},
+                              {"calibrate", "--folder", "/nonexistent", "--output", "x.yml"}});
+    EXPECT_EQ(runs[0].code, 0) << runs[0].err;
+    EXPECT_NE(runs[0].out.find("valid; 640x480, baseline 0.1000 m"), std::string::npos) << runs[0].out;
+    EXPECT_EQ(runs[1].code, 1);
+    EXPECT_NE(runs[1].err.find("rig.yml"), std::string::npos) << runs[1].err;
+    EXPECT_EQ(runs[2].code, 2);
+    EXPECT_NE(runs[2].err.find("stereotrack calibrate: --square"), std::string::npos) << runs[2].err;
+}
+
+// Teach as a user does it: click each candy colour on a real photograph (OpenCV's
+// smarties.png), paste the printed tables into a configuration and replay the photo
+// through the pipeline: every target is found, on a candy of its colour.
+TEST(Cli, TeachPrintsTargetsThatThePipelineFinds) {
+    const fs::path photo = fs::path(STEREOTRACK_OPENCV_SAMPLES) / "smarties.png";
+    if (!fs::exists(photo)) GTEST_SKIP() << photo << " not installed (opencv-doc)";
+    struct Candy {
+        const char* name;
+        int x, y;
+        std::vector<std::pair<double, double>> centres;  // every candy of the colour
+    };
+    const std::vector<Candy> candies = {
+        {"red", 33, 228, {{33, 228}, {98, 259}, {287, 213}, {219, 306}}},
+        {"green", 268, 117, {{268, 117}, {386, 170}, {13, 344}}},
+        {"blue", 377, 81, {{377, 80}, {347, 237}, {294, 320}}},
+        {"orange", 205, 211, {{205, 211}, {134, 327}}},
+        {"brown", 152, 272, {{152, 272}, {77, 348}}},
+    };
+    std::vector<std::string> args = {"teach", photo.string()};
+    for (const Candy& c : candies) args.push_back(std::string(c.name) + "=" + std::to_string(c.x) + "," + std::to_string(c.y));
+    const std::vector<CliRun> runs = runAll({args, {"teach", photo.string(), "red=500,10"}, {"teach", photo.string(), "red"}});
+    const CliRun& taught = runs[0];
+    ASSERT_EQ(taught.code, 0) << taught.err;
+    for (const Candy& c : candies)
+        EXPECT_NE(taught.out.find("name = \"" + std::string(c.name) + "\""), std::string::npos) << taught.out;
+    EXPECT_EQ(taught.out.find("WARNING"), std::string::npos) << taught.out;
+    EXPECT_EQ(runs[1].code, 2);
+    EXPECT_NE(runs[1].err.find("red: click (500, 10) is outside the 413x356 image"), std::string::npos) << runs[1].err;
+    EXPECT_EQ(runs[2].code, 2);
+    EXPECT_NE(runs[2].err.find("expected NAME=X,Y"), std::string::npos) << runs[2].err;
+
+    const fs::path dir = fs::temp_directory_path() / ("st-cli-teach-" + std::to_string(getpid()));
+    for (const char* side : {"left", "right"}) {
+        fs::create_directories(dir / side);
+        for (int i = 0; i < 3; ++i) fs::copy_file(photo, dir / side / ("00000" + std::to_string(i) + ".png"));
+    }
+    std::string camera;
+    for (const char* side : {"left", "right"})
+        camera += "[[camera]]\nname = \"" + std::string(side) + "\"\nsource = \"replay\"\ndevice = \"" +
+                  (dir / side).string() + "\"\nwidth = 413\nheight = 356\nformat = \"bgr24\"\n";
+    // the built-in rig's calibration at the photo's size (the same photo on both sides
+    // has no disparity: 2-D only)
+    std::ifstream rigIn(STEREOTRACK_SOURCE_DIR "/tests/app/selftest/rig.yml");
+    std::stringstream rig;
+    rig << rigIn.rdbuf();
+    std::string rigText = rig.str();
+    const size_t size = rigText.find("image_width: 640\nimage_height: 480");
+    ASSERT_NE(size, std::string::npos);
+    rigText.replace(size, 34, "image_width: 413\nimage_height: 356");
+    std::ofstream(dir / "rig.yml") << rigText;
+    std::ofstream(dir / "teach.toml") << camera << "[calibration]\nfile = \"rig.yml\"\n" << taught.out
+                                      << "[output.jsonl]\n";
+    const CliRun replay = run({"replay", (dir / "teach.toml").string()});
+    fs::remove_all(dir);
+    ASSERT_EQ(replay.code, 0) << replay.err;
+    const auto pairs = lines(replay.out);
+    ASSERT_EQ(pairs.size(), 3u) << replay.out;
+    for (const Candy& c : candies) {
+        SCOPED_TRACE(c.name);
+        const std::string& line = pairs.back();
+        const size_t at = line.find("\"name\":\"" + std::string(c.name) + "\"");
+        ASSERT_NE(at, std::string::npos) << line;
+        const size_t left = line.find("\"left\":[", at);
+        ASSERT_NE(left, std::string::npos) << line;
+        double x = 0, y = 0;
+        ASSERT_EQ(sscanf(line.c_str() + left + 8, "%lf,%lf", &x, &y), 2) << line.substr(at, 120);
+        double nearest = 1e9;
+        for (auto [cx, cy] : c.centres) nearest = std::min(nearest, std::hypot(x - cx, y - cy));
+        EXPECT_LT(nearest, 12.0) << "found at " << x << "," << y;
+    }
 }
 
 }  // namespace

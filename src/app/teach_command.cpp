@@ -1,0 +1,79 @@
+#include "app/teach_command.h"
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "app/taught_colour.h"
+#include "vision/segmenter.h"
+
+namespace st {
+
+std::vector<TaughtTarget> teachTargets(const ImageView& image, std::span<const TeachClick> clicks) {
+    std::vector<std::pair<int, int>> points;
+    for (const TeachClick& c : clicks) {
+        if (c.x < 0 || c.y < 0 || c.x >= image.width || c.y >= image.height)
+            throw std::invalid_argument(c.name + ": click (" + std::to_string(c.x) + ", " + std::to_string(c.y) +
+                                        ") is outside the " + std::to_string(image.width) + "x" +
+                                        std::to_string(image.height) + " image");
+        points.emplace_back(c.x, c.y);
+    }
+    const TeachOptions options;
+    const std::vector<TeachResult> taught = teachFromClicks(image, points, {}, options);
+    std::vector<std::vector<Rgb>> samples;
+    for (auto [x, y] : points) samples.push_back(samplesAround(image, x, y, clickRadius(image, x, y, options)));
+
+    std::vector<TaughtTarget> out;
+    SegmenterConfig sc;
+    sc.maxWidth = image.width;
+    sc.maxHeight = image.height;
+    for (size_t i = 0; i < clicks.size(); ++i) {
+        std::vector<Rgb> background;
+        for (size_t j = 0; j < clicks.size(); ++j)
+            if (j != i) background.insert(background.end(), samples[j].begin(), samples[j].end());
+        TaughtTarget t;
+        t.click = clicks[i];
+        t.taught = taught[i];
+        t.colour = colourTeachOf(taught[i], samples[i], background);
+        out.push_back(t);
+    }
+    // One segmenter per colour (a configuration may hold more classes than one
+    // classifier pass); the blob at the click is the largest of its class under it.
+    for (TaughtTarget& t : out) {
+        sc.classes = {ColourClass{colourModelOf(t.colour), BlobFilter{12, false}}};
+        Segmenter segmenter(sc);
+        BlobList blobs(4096);
+        if (segmenter.process(image, Rect{}, blobs) != 0) continue;
+        for (const Blob& b : blobs.blobs()) {
+            const bool atClick = t.click.x >= b.bbox.x && t.click.x < b.bbox.right() && t.click.y >= b.bbox.y &&
+                                 t.click.y < b.bbox.bottom();
+            if (atClick && (!t.found || b.area > t.blob.area)) {
+                t.blob = b;
+                t.found = true;
+            }
+        }
+    }
+    return out;
+}
+
+std::string targetsToml(const std::vector<TaughtTarget>& targets, const std::string& imageName) {
+    std::string out;
+    char line[320];
+    for (const TaughtTarget& t : targets) {
+        std::snprintf(line, sizeof line,
+                      "# taught from %s at (%d, %d): mean colour (%d, %d, %d), %s; %d click samples accepted, "
+                      "%d of the other targets' samples\n",
+                      imageName.c_str(), t.click.x, t.click.y, t.taught.mean.r, t.taught.mean.g, t.taught.mean.b,
+                      describe(t.taught.model).c_str(), t.taught.targetSamples, t.taught.backgroundAccepted);
+        out += line;
+        if (t.found)
+            std::snprintf(line, sizeof line, "# finds a blob of %lld px at (%.1f, %.1f) there\n",
+                          static_cast<long long>(t.blob.area), t.blob.cx, t.blob.cy);
+        else
+            std::snprintf(line, sizeof line, "# WARNING: finds no blob at the click with this colour\n");
+        out += line;
+        out += "[[target]]\nname = \"" + t.click.name + "\"\n" + tomlOf(t.colour) + "\n";
+    }
+    return out;
+}
+
+}  // namespace st
