@@ -1,7 +1,6 @@
 #include "capture/v4l2_controls.h"
 
 #include <linux/videodev2.h>
-#include <sys/ioctl.h>
 
 #include <cerrno>
 #include <tuple>
@@ -9,28 +8,20 @@
 namespace st {
 namespace {
 
-int xioctl(int fd, unsigned long request, void* arg) {
-    int r;
-    do {
-        r = ioctl(fd, request, arg);
-    } while (r < 0 && errno == EINTR);
-    return r;
-}
-
-bool present(int fd, CameraControl c) {
+bool present(int fd, CameraControl c, V4l2Kernel& k) {
     ControlRange r;
-    return queryControl(fd, c, r) == 0;
+    return queryControl(fd, c, r, k) == 0;
 }
 
 // Reads the manual value, switches the automatic mode off, writes the value back, so
 // the picture does not jump when the lock engages.
-int freeze(int fd, CameraControl autoCtl, int32_t manualOff, CameraControl valueCtl) {
-    if (!present(fd, autoCtl)) return -ENOTSUP;
+int freeze(int fd, CameraControl autoCtl, int32_t manualOff, CameraControl valueCtl, V4l2Kernel& k) {
+    if (!present(fd, autoCtl, k)) return -ENOTSUP;
     int32_t value = 0;
-    const bool haveValue = present(fd, valueCtl) && getControl(fd, valueCtl, value) == 0;
-    if (const int r = setControl(fd, autoCtl, manualOff); r < 0) return r;
+    const bool haveValue = present(fd, valueCtl, k) && getControl(fd, valueCtl, value, k) == 0;
+    if (const int r = setControl(fd, autoCtl, manualOff, k); r < 0) return r;
     if (haveValue)
-        if (const int r = setControl(fd, valueCtl, value); r < 0) return r;
+        if (const int r = setControl(fd, valueCtl, value, k); r < 0) return r;
     return 0;
 }
 
@@ -62,44 +53,45 @@ uint32_t v4l2ControlId(CameraControl c) {
     return 0;
 }
 
-int queryControl(int fd, CameraControl c, ControlRange& range) {
+int queryControl(int fd, CameraControl c, ControlRange& range, V4l2Kernel& k) {
     v4l2_queryctrl q{};
     q.id = v4l2ControlId(c);
-    if (xioctl(fd, VIDIOC_QUERYCTRL, &q) < 0) return errno == EINVAL ? -ENOTSUP : -errno;
+    if (k.ioctl(fd, VIDIOC_QUERYCTRL, &q) < 0) return errno == EINVAL ? -ENOTSUP : -errno;
     if (q.flags & (V4L2_CTRL_FLAG_DISABLED | V4L2_CTRL_FLAG_READ_ONLY)) return -ENOTSUP;
     range = ControlRange{q.minimum, q.maximum, q.step ? q.step : 1, q.default_value};
     return 0;
 }
 
-int getControl(int fd, CameraControl c, int32_t& value) {
+int getControl(int fd, CameraControl c, int32_t& value, V4l2Kernel& k) {
     v4l2_control ctl{};
     ctl.id = v4l2ControlId(c);
-    if (xioctl(fd, VIDIOC_G_CTRL, &ctl) < 0) return errno == EINVAL ? -ENOTSUP : -errno;
+    if (k.ioctl(fd, VIDIOC_G_CTRL, &ctl) < 0) return errno == EINVAL ? -ENOTSUP : -errno;
     value = c == CameraControl::kAutoExposure ? (ctl.value != V4L2_EXPOSURE_MANUAL) : ctl.value;
     return 0;
 }
 
-int setControl(int fd, CameraControl c, int32_t value) {
+int setControl(int fd, CameraControl c, int32_t value, V4l2Kernel& k) {
     ControlRange range;
-    if (const int r = queryControl(fd, c, range); r < 0) return r;
+    if (const int r = queryControl(fd, c, range, k); r < 0) return r;
     v4l2_control ctl{};
     ctl.id = v4l2ControlId(c);
     if (c == CameraControl::kAutoExposure) {
         // a menu: most UVC cameras offer only manual and aperture priority
         ctl.value = value ? V4L2_EXPOSURE_AUTO : V4L2_EXPOSURE_MANUAL;
-        if (xioctl(fd, VIDIOC_S_CTRL, &ctl) == 0) return 0;
+        if (k.ioctl(fd, VIDIOC_S_CTRL, &ctl) == 0) return 0;
         if (!value || errno != EINVAL) return -errno;
         ctl.value = V4L2_EXPOSURE_APERTURE_PRIORITY;
     } else {
         if (value < range.minimum || value > range.maximum) return -ERANGE;
         ctl.value = value;
     }
-    return xioctl(fd, VIDIOC_S_CTRL, &ctl) < 0 ? -errno : 0;
+    return k.ioctl(fd, VIDIOC_S_CTRL, &ctl) < 0 ? -errno : 0;
 }
 
-int applyControls(int fd, const CaptureControls& k, std::string& error) {
+int applyControls(int fd, const CaptureControls& controls, std::string& error, V4l2Kernel& kernel) {
+    const CaptureControls& k = controls;
     auto apply = [&](CameraControl c, int32_t v) {
-        const int r = setControl(fd, c, v);
+        const int r = setControl(fd, c, v, kernel);
         if (r < 0) {
             error = "control " + std::string(controlName(c)) + "=" + std::to_string(v) + ": " +
                     (r == -ENOTSUP ? "not supported by this device"
@@ -134,19 +126,19 @@ int applyControls(int fd, const CaptureControls& k, std::string& error) {
     return 0;
 }
 
-int lockExposureAndWhiteBalance(int fd) {
+int lockExposureAndWhiteBalance(int fd, V4l2Kernel& k) {
     v4l2_queryctrl q{};
     q.id = V4L2_CID_3A_LOCK;
-    if (xioctl(fd, VIDIOC_QUERYCTRL, &q) == 0 && !(q.flags & V4L2_CTRL_FLAG_DISABLED)) {
+    if (k.ioctl(fd, VIDIOC_QUERYCTRL, &q) == 0 && !(q.flags & V4L2_CTRL_FLAG_DISABLED)) {
         v4l2_control ctl{V4L2_CID_3A_LOCK, V4L2_LOCK_EXPOSURE | V4L2_LOCK_WHITE_BALANCE};
-        if (xioctl(fd, VIDIOC_S_CTRL, &ctl) == 0) return 0;
+        if (k.ioctl(fd, VIDIOC_S_CTRL, &ctl) == 0) return 0;
     }
     int locked = 0, failure = -ENOTSUP;
     for (const auto& [autoCtl, off, valueCtl] :
          {std::tuple{CameraControl::kAutoExposure, 0, CameraControl::kExposure},
           std::tuple{CameraControl::kAutoWhiteBalance, 0, CameraControl::kWhiteBalance},
           std::tuple{CameraControl::kAutoGain, 0, CameraControl::kGain}}) {
-        const int r = freeze(fd, autoCtl, off, valueCtl);
+        const int r = freeze(fd, autoCtl, off, valueCtl, k);
         if (r == 0) ++locked;
         else if (r != -ENOTSUP) failure = r;
     }

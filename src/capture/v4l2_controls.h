@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include "capture/v4l2_device.h"
+
 namespace st {
 
 // The camera controls colour tracking needs: colours only stay put in the classifier's
@@ -41,20 +43,24 @@ struct CaptureControls {
     int lockAfterMs = 0;
 };
 
-// All on an open V4L2 node. 0 or: -ENOTSUP the device has no such control (or it is
+// All on an open V4L2 node (through `kernel`, see V4l2Kernel). 0 or: -ENOTSUP the device has no such control (or it is
 // disabled/read-only), -ERANGE value outside [minimum, maximum], other -errno from the
 // driver (-EBUSY while streaming, -ENODEV unplugged).
-[[nodiscard]] int queryControl(int fd, CameraControl c, ControlRange& range);
-[[nodiscard]] int getControl(int fd, CameraControl c, int32_t& value);
-[[nodiscard]] int setControl(int fd, CameraControl c, int32_t value);
+[[nodiscard]] int queryControl(int fd, CameraControl c, ControlRange& range,
+                               V4l2Kernel& kernel = systemV4l2Kernel());
+[[nodiscard]] int getControl(int fd, CameraControl c, int32_t& value,
+                             V4l2Kernel& kernel = systemV4l2Kernel());
+[[nodiscard]] int setControl(int fd, CameraControl c, int32_t value,
+                             V4l2Kernel& kernel = systemV4l2Kernel());
 
 // Applies `controls`; on failure `error` names the control and the reason.
-[[nodiscard]] int applyControls(int fd, const CaptureControls& controls, std::string& error);
+[[nodiscard]] int applyControls(int fd, const CaptureControls& controls, std::string& error,
+                                V4l2Kernel& kernel = systemV4l2Kernel());
 
 // Freezes auto exposure, auto white balance and auto gain at the values they have now:
 // through V4L2_CID_3A_LOCK where the driver has it, else by reading the current manual
 // value, switching the automatic mode off and writing the value back. 0 if at least one
 // of them was locked, -ENOTSUP if the device has none of them.
-[[nodiscard]] int lockExposureAndWhiteBalance(int fd);
+[[nodiscard]] int lockExposureAndWhiteBalance(int fd, V4l2Kernel& kernel = systemV4l2Kernel());
 
 }  // namespace st

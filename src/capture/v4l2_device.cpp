@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <linux/videodev2.h>
 #include <sys/ioctl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -125,7 +126,24 @@ std::vector<std::string> videoNodes() {
     return names;
 }
 
+class SystemV4l2Kernel final : public V4l2Kernel {
+public:
+    int open(const char* path, int flags) override { return ::open(path, flags); }
+    int close(int fd) override { return ::close(fd); }
+    int ioctl(int fd, unsigned long request, void* arg) override { return xioctl(fd, request, arg); }
+    int poll(pollfd* fds, nfds_t count, int timeoutMs) override { return ::poll(fds, count, timeoutMs); }
+    void* mmap(size_t length, int prot, int fd, off_t offset) override {
+        return ::mmap(nullptr, length, prot, MAP_SHARED, fd, offset);
+    }
+    int munmap(void* address, size_t length) override { return ::munmap(address, length); }
+};
+
 }  // namespace
+
+V4l2Kernel& systemV4l2Kernel() {
+    static SystemV4l2Kernel kernel;
+    return kernel;
+}
 
 std::string fourccString(uint32_t fourcc) {
     std::string s(4, ' ');

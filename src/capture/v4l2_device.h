@@ -1,11 +1,30 @@
 #pragma once
 
+#include <poll.h>
+#include <sys/types.h>
+
 #include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace st {
+
+// The system calls the V4L2 source and the control helpers make on an open node: the
+// thinnest interface between them and the kernel. systemV4l2Kernel() is the kernel;
+// a benchmark may put a model of the driver here to time the user-space path alone
+// (tests/capture/fake_v4l2_kernel.h). Calls follow the libc convention: -1 and errno.
+class V4l2Kernel {
+public:
+    virtual ~V4l2Kernel() = default;
+    virtual int open(const char* path, int flags) = 0;
+    virtual int close(int fd) = 0;
+    virtual int ioctl(int fd, unsigned long request, void* arg) = 0;  // retried on EINTR
+    virtual int poll(pollfd* fds, nfds_t count, int timeoutMs) = 0;
+    virtual void* mmap(size_t length, int prot, int fd, off_t offset) = 0;  // MAP_SHARED
+    virtual int munmap(void* address, size_t length) = 0;
+};
+V4l2Kernel& systemV4l2Kernel();
 
 // What a V4L2 capture node offers, as the driver enumerates it (VIDIOC_ENUM_FMT,
 // VIDIOC_ENUM_FRAMESIZES, VIDIOC_ENUM_FRAMEINTERVALS).

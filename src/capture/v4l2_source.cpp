@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <linux/videodev2.h>
 #include <poll.h>
-#include <sys/ioctl.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -17,14 +16,6 @@
 
 namespace st {
 namespace {
-
-int xioctl(int fd, unsigned long request, void* arg) {
-    int r;
-    do {
-        r = ioctl(fd, request, arg);
-    } while (r < 0 && errno == EINTR);
-    return r;
-}
 
 // Errors that mean the device is gone rather than that a call was wrong.
 bool isGone(int err) { return err == ENODEV || err == ENXIO || err == EIO || err == ESHUTDOWN; }
@@ -52,14 +43,15 @@ uint32_t v4l2FormatFourcc(V4l2Format f) {
     return 0;
 }
 
-V4l2Source::V4l2Source(V4l2Config config) : config_(std::move(config)) {
+V4l2Source::V4l2Source(V4l2Config config)
+    : config_(std::move(config)), kernel_(config_.kernel ? *config_.kernel : systemV4l2Kernel()) {
     config_.buffers = std::clamp(config_.buffers, 2, kMaxBuffers);
 }
 
 V4l2Source::~V4l2Source() {
     stop();
     for (auto& o : orphans_)
-        if (o.data) munmap(o.data, o.length);
+        if (o.data) kernel_.munmap(o.data, o.length);
 }
 
 int V4l2Source::start() {
@@ -86,7 +78,7 @@ int V4l2Source::openAndStream() {
                                    : ": no such V4L2 capture device now");
         return r;
     }
-    fd_ = open(path.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
+    fd_ = kernel_.open(path.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
     if (fd_ < 0) {
         const int err = errno;
         lastError_ = "camera " + config_.device + ": cannot open " + path;
@@ -98,13 +90,13 @@ int V4l2Source::openAndStream() {
     int r = negotiate();
     if (r == 0) {
         std::string error;
-        r = applyControls(fd_, config_.controls, error);
+        r = applyControls(fd_, config_.controls, error, kernel_);
         if (r < 0) lastError_ = "camera " + config_.device + ": " + error;
     }
     if (r == 0) r = mapBuffers();
     if (r == 0) {
         v4l2_buf_type type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-        if (xioctl(fd_, VIDIOC_STREAMON, &type) < 0) {
+        if (kernel_.ioctl(fd_, VIDIOC_STREAMON, &type) < 0) {
             r = -errno;
             lastError_ = "camera " + config_.device + ": STREAMON failed";
         }
@@ -126,7 +118,7 @@ int V4l2Source::negotiate() {
     const uint32_t want = v4l2FormatFourcc(config_.format);
     v4l2_format fmt{};
     fmt.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-    if (xioctl(fd_, VIDIOC_G_FMT, &fmt) < 0) {
+    if (kernel_.ioctl(fd_, VIDIOC_G_FMT, &fmt) < 0) {
         lastError_ = "camera " + config_.device + ": not a video capture device";
         return -errno;
     }
@@ -135,7 +127,7 @@ int V4l2Source::negotiate() {
     if (config_.height > 0) fmt.fmt.pix.height = uint32_t(config_.height);
     fmt.fmt.pix.field = V4L2_FIELD_NONE;
     fmt.fmt.pix.bytesperline = 0;  // the driver's natural stride
-    if (xioctl(fd_, VIDIOC_S_FMT, &fmt) < 0) {
+    if (kernel_.ioctl(fd_, VIDIOC_S_FMT, &fmt) < 0) {
         const int err = errno;
         lastError_ = "camera " + config_.device + ": S_FMT " + fourccString(want) + " refused";
         return isGone(err) ? -ENODEV : -EINVAL;
@@ -166,14 +158,14 @@ int V4l2Source::negotiate() {
     parm.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
     if (config_.fps > 0) {
         parm.parm.capture.timeperframe = {1000, uint32_t(std::lround(config_.fps * 1000))};
-        if (xioctl(fd_, VIDIOC_S_PARM, &parm) < 0 && errno != ENOTTY) {
+        if (kernel_.ioctl(fd_, VIDIOC_S_PARM, &parm) < 0 && errno != ENOTTY) {
             lastError_ = "camera " + config_.device + ": frame rate cannot be set";
             return isGone(errno) ? -ENODEV : -EINVAL;
         }
     }
     parm = v4l2_streamparm{};
     parm.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-    if (xioctl(fd_, VIDIOC_G_PARM, &parm) == 0 && parm.parm.capture.timeperframe.numerator)
+    if (kernel_.ioctl(fd_, VIDIOC_G_PARM, &parm) == 0 && parm.parm.capture.timeperframe.numerator)
         negotiated_.fps = double(parm.parm.capture.timeperframe.denominator) /
                           parm.parm.capture.timeperframe.numerator;
     if (config_.fps > 0 && negotiated_.fps > 0 &&
@@ -198,7 +190,7 @@ int V4l2Source::mapBuffers() {
     req.count = uint32_t(config_.buffers);
     req.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
     req.memory = V4L2_MEMORY_MMAP;
-    if (xioctl(fd_, VIDIOC_REQBUFS, &req) < 0 || req.count < 2) {
+    if (kernel_.ioctl(fd_, VIDIOC_REQBUFS, &req) < 0 || req.count < 2) {
         lastError_ = "camera " + config_.device + ": no mmap streaming buffers";
         return req.count < 2 ? -ENOMEM : -errno;
     }
@@ -208,13 +200,13 @@ int V4l2Source::mapBuffers() {
         b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
         b.memory = V4L2_MEMORY_MMAP;
         b.index = uint32_t(i);
-        if (xioctl(fd_, VIDIOC_QUERYBUF, &b) < 0) return -errno;
-        void* p = mmap(nullptr, b.length, PROT_READ | PROT_WRITE, MAP_SHARED, fd_, b.m.offset);
+        if (kernel_.ioctl(fd_, VIDIOC_QUERYBUF, &b) < 0) return -errno;
+        void* p = kernel_.mmap(b.length, PROT_READ | PROT_WRITE, fd_, b.m.offset);
         if (p == MAP_FAILED) return -errno;
         buffers_[size_t(i)] = Buffer{p, b.length, false};
         if (i == 0) negotiated_.timestampStartOfExposure =
                         (b.flags & V4L2_BUF_FLAG_TSTAMP_SRC_MASK) == V4L2_BUF_FLAG_TSTAMP_SRC_SOE;
-        if (xioctl(fd_, VIDIOC_QBUF, &b) < 0) return -errno;
+        if (kernel_.ioctl(fd_, VIDIOC_QBUF, &b) < 0) return -errno;
     }
     negotiated_.buffers = bufferCount_;
     return 0;
@@ -223,7 +215,7 @@ int V4l2Source::mapBuffers() {
 void V4l2Source::closeDevice(bool keepHeldMappings) {
     if (fd_ >= 0 && streaming_) {
         v4l2_buf_type type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-        xioctl(fd_, VIDIOC_STREAMOFF, &type);
+        kernel_.ioctl(fd_, VIDIOC_STREAMOFF, &type);
     }
     for (int i = 0; i < bufferCount_; ++i) {
         Buffer& b = buffers_[size_t(i)];
@@ -238,12 +230,12 @@ void V4l2Source::closeDevice(bool keepHeldMappings) {
                 slot->index = i;
             }
         } else {
-            munmap(b.data, b.length);
+            kernel_.munmap(b.data, b.length);
         }
         b = Buffer{};
     }
     bufferCount_ = 0;
-    if (fd_ >= 0) close(fd_);
+    if (fd_ >= 0) kernel_.close(fd_);
     fd_ = -1;
     streaming_ = false;
 }
@@ -278,7 +270,7 @@ void V4l2Source::requeue(int index) {
     b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
     b.memory = V4L2_MEMORY_MMAP;
     b.index = uint32_t(index);
-    if (xioctl(fd_, VIDIOC_QBUF, &b) < 0) {
+    if (kernel_.ioctl(fd_, VIDIOC_QBUF, &b) < 0) {
         if (isGone(errno)) lost();
         else ++counters_.errors;
     }
@@ -313,7 +305,7 @@ int V4l2Source::fillFrame(int index, const v4l2_buffer& b, Frame& frame) {
         // ioctl per frame would be most of this function's cost.
         if ((framesSinceExposureRead_++ & 31) == 0) {
             int32_t exposure = 0;
-            halfExposureNs_ = getControl(fd_, CameraControl::kExposure, exposure) == 0 && exposure > 0
+            halfExposureNs_ = getControl(fd_, CameraControl::kExposure, exposure, kernel_) == 0 && exposure > 0
                                   ? int64_t(exposure) * 50'000  // 100 us units / 2
                                   : 0;
         }
@@ -337,13 +329,13 @@ int V4l2Source::next(Frame& frame, int timeoutMs) {
         }
         if (lockAtNs_ && monotonicNs() >= lockAtNs_) {
             lockAtNs_ = 0;
-            if (lockExposureAndWhiteBalance(fd_) < 0) ++counters_.errors;
+            if (lockExposureAndWhiteBalance(fd_, kernel_) < 0) ++counters_.errors;
             framesSinceExposureRead_ = 0;
         }
         v4l2_buffer b{};
         b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
         b.memory = V4L2_MEMORY_MMAP;
-        if (xioctl(fd_, VIDIOC_DQBUF, &b) < 0) {
+        if (kernel_.ioctl(fd_, VIDIOC_DQBUF, &b) < 0) {
             const int err = errno;
             if (isGone(err)) {
                 lost();
@@ -356,7 +348,7 @@ int V4l2Source::next(Frame& frame, int timeoutMs) {
             const int64_t left = deadline - monotonicNs();
             if (left <= 0) return -ETIMEDOUT;
             pollfd p{fd_, POLLIN, 0};
-            const int n = poll(&p, 1, int((left + 999'999) / 1'000'000));
+            const int n = kernel_.poll(&p, 1, int((left + 999'999) / 1'000'000));
             if (n < 0 && errno != EINTR) return -errno;
             if (n == 0) return -ETIMEDOUT;
             // POLLERR/POLLHUP: the next DQBUF says whether the device is gone
@@ -390,7 +382,7 @@ void V4l2Source::release(const Frame& frame) {
         // from before the device vanished: only its mapping is left to drop
         for (Buffer& o : orphans_) {
             if (o.data && o.index == index && (o.generation & 0xffffff) == gen) {
-                munmap(o.data, o.length);
+                kernel_.munmap(o.data, o.length);
                 o = Buffer{};
             }
         }

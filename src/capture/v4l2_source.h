@@ -10,6 +10,7 @@
 #include "capture/frame_source.h"
 #include "capture/jpeg_decoder.h"
 #include "capture/v4l2_controls.h"
+#include "capture/v4l2_device.h"
 #include "core/image.h"
 #include "core/pixel_format.h"
 
@@ -32,6 +33,8 @@ struct V4l2Config {
     CaptureControls controls;
     int reconnectMinMs = 50;  // backoff after an unplug doubles from this ...
     int reconnectMaxMs = 2000;  // ... up to this
+    // The system calls on the node (v4l2_device.h); null: the kernel's. Not owned.
+    V4l2Kernel* kernel = nullptr;
 };
 
 // What start() agreed with the driver.
@@ -94,6 +97,7 @@ private:
     int fillFrame(int index, const ::v4l2_buffer& b, Frame& frame);
 
     V4l2Config config_;
+    V4l2Kernel& kernel_;
     V4l2Negotiated negotiated_;
     SourceCounters counters_;
     std::string lastError_;

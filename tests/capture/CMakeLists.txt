@@ -6,6 +6,9 @@ if(TARGET st::capture_v4l2)
   st_add_test(jpeg_decoder_test SOURCES jpeg_decoder_test.cpp
     DEPS st::capture_v4l2 PkgConfig::TURBOJPEG_TEST LABELS unit)
   st_add_test(v4l2_unit_test SOURCES v4l2_unit_test.cpp DEPS st::capture_v4l2 LABELS unit)
+  # the source's per-frame path on a model of the driver (allocation count, counters)
+  st_add_test(v4l2_fake_kernel_test SOURCES v4l2_fake_kernel_test.cpp DEPS st::capture_v4l2
+    LABELS unit)
 
   # vivid: one webcam-type capture input (fixed sizes and rates, like a UVC camera)
   st_add_vm_test(v4l2_vm_test SOURCES v4l2_vm_test.cpp DEPS st::capture_v4l2

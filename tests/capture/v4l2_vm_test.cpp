@@ -281,7 +281,8 @@ TEST(V4l2Vivid, StreamingAllocatesNothingAndCostsLittleUserCpuPerFrame) {
         ASSERT_EQ(src.next(f, 5000), 0);
         src.release(f);
     }
-    constexpr int kFrames = 60;
+    // 3 s: rusage's user/system split is sampled at the tick, more frames steady it
+    constexpr int kFrames = 180;
     const uint64_t allocations = gAllocations;
     const int64_t user0 = threadUserNs(), sys0 = threadSystemNs(), cpu0 = threadCpuNs();
     for (int i = 0; i < kFrames; ++i) {
@@ -292,9 +293,9 @@ TEST(V4l2Vivid, StreamingAllocatesNothingAndCostsLittleUserCpuPerFrame) {
     const int64_t sysPerFrame = (threadSystemNs() - sys0) / kFrames;
     const int64_t cpuPerFrame = (threadCpuNs() - cpu0) / kFrames;
     EXPECT_EQ(gAllocations, allocations) << "heap allocations while streaming";
-    std::printf("v4l2 capture, YUYV 320x180, per frame under TCG: thread CPU %.1f us "
-                "(user %.1f us, system incl. the driver's ioctls %.1f us)\n",
-                cpuPerFrame / 1e3, userPerFrame / 1e3, sysPerFrame / 1e3);
+    std::printf("v4l2 capture, YUYV 320x180, per frame under TCG over %d frames: thread CPU %.1f us "
+                "(user %.1f us [ru_utime], system incl. the driver's ioctls %.1f us)\n",
+                kFrames, cpuPerFrame / 1e3, userPerFrame / 1e3, sysPerFrame / 1e3);
     EXPECT_LT(cpuPerFrame, 5'000'000) << "5 ms of CPU per frame even under TCG: a regression";
 }
 
