@@ -29,5 +29,24 @@ TEST(LibcameraSource, NoCameraAtAllSaysSoAndWhatToCheck) {
     EXPECT_NE(src.lastError().find("udev"), std::string::npos) << src.lastError();
 }
 
+TEST(LibcameraSource, AMissingHelperIsNamed) {
+    LibcameraConfig cfg;
+    cfg.helper = "/no/such/st-libcamera-helper";
+    LibcameraSource src(cfg);
+    EXPECT_EQ(src.start(), -ENOENT);
+    EXPECT_NE(src.lastError().find("/no/such/st-libcamera-helper"), std::string::npos) << src.lastError();
+}
+
+// The helper ending before it configured the camera (here: a program that just exits)
+// is an error that says how it ended, not a hang or a crash of this process.
+TEST(LibcameraSource, AHelperThatEndsEarlyIsAnErrorSayingHow) {
+    LibcameraConfig cfg;
+    cfg.helper = "/bin/false";
+    LibcameraSource src(cfg);
+    EXPECT_EQ(src.start(), -EIO);
+    EXPECT_NE(src.lastError().find("exited with status 1"), std::string::npos) << src.lastError();
+    EXPECT_EQ(src.helperPid(), -1);
+}
+
 }  // namespace
 }  // namespace st

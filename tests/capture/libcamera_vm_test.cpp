@@ -1,7 +1,11 @@
 // The libcamera source against a real libcamera camera: vimc (virtual sensor ->
 // debayer -> scaler -> capture, a media-controller pipeline libcamera drives like a
 // MIPI CSI board's) in the x86-64 guest, with udev running (tests/vm/with-udev).
+#include <sys/types.h>
+
 #include <algorithm>
+#include <cstdio>
+#include <fstream>
 #include <cerrno>
 #include <set>
 #include <string>
@@ -53,16 +57,9 @@ TEST(LibcameraVimc, UnknownCameraListsTheOnesThere) {
     EXPECT_NE(src.lastError().find(kVimcSensorB), std::string::npos) << src.lastError();
 }
 
-TEST(LibcameraVimc, StreamsAHundredFramesRecyclingTheBuffers) {
-    LibcameraConfig cfg;
-    cfg.cameraId = kVimcSensorB;
-    cfg.format = PixelFormat::kNv12;
-    cfg.allowOtherFormat = true;  // vimc: RGB only
-    cfg.width = 384;  // vimc sizes: widths multiples of 6 (libcamera vimc pipeline)
-    cfg.height = 240;
-    cfg.buffers = 4;
-    LibcameraSource src(cfg);
-    ASSERT_EQ(src.start(), 0) << src.lastError();
+// A hundred frames from a started source: in order, the picture checked, the
+// pipeline's buffers recycled.
+void expectAHundredFramesRecyclingTheBuffers(LibcameraSource& src) {
     ASSERT_TRUE(src.format() == PixelFormat::kRgb24 || src.format() == PixelFormat::kBgr24);
     EXPECT_EQ(src.width(), 384);
     EXPECT_EQ(src.height(), 240);
@@ -118,13 +115,98 @@ TEST(LibcameraVimc, StreamsAHundredFramesRecyclingTheBuffers) {
     EXPECT_LE(buffers.size(), size_t(LibcameraSource::kMaxBuffers));
     EXPECT_GE(buffers.size(), 2u);
     EXPECT_LT(buffers.size(), size_t(kFrames));
-    src.stop();
 }
 
-// Not tested here: the camera vanishing. libcamera 0.0.3 aborts the process in
-// PipelineHandler::stop() after vimc is unbound mid-stream, and with the camera idle it
-// kept listing it (hotplug removal not seen). The no-camera path is tested on the host,
-// which has no camera (libcamera_unit_test).
+void writeSysfs(const std::string& file, const std::string& value) {
+    std::ofstream out(file);
+    out << value;
+    out.close();
+    ASSERT_TRUE(out.good()) << "writing " << value << " to " << file;
+}
+
+void expectVimcBars(const ImageView& im) {
+    const Rgb left = pixelAt(im, 4, im.height / 2);
+    EXPECT_GT(std::min({left.r, left.g, left.b}), 150) << "white bar";
+}
+
+// The capture test of v4l2_vm_test, through libcamera: a hundred frames, then vimc
+// unbound mid-stream and bound again. libcamera 0.0.3 aborts in Camera::stop() after the
+// unbind: only the helper child may die of it; the source reports, and reconnects once
+// vimc is back. (One test, one camera start: each start costs seconds under TCG.)
+TEST(LibcameraVimc, StreamsAHundredFramesThenSurvivesAnUnplugAndReconnects) {
+    LibcameraConfig cfg;
+    cfg.cameraId = kVimcSensorB;
+    cfg.format = PixelFormat::kNv12;
+    cfg.allowOtherFormat = true;  // vimc: RGB only
+    cfg.width = 384;  // vimc sizes: widths multiples of 6 (libcamera vimc pipeline)
+    cfg.height = 240;
+    cfg.buffers = 4;
+    cfg.reconnectMinMs = 100;
+    cfg.reconnectMaxMs = 400;
+    cfg.stallMs = 1500;  // ~15 frame periods of vimc under TCG
+    LibcameraSource src(cfg);
+    ASSERT_EQ(src.start(), 0) << src.lastError();
+    expectAHundredFramesRecyclingTheBuffers(src);
+    if (HasFatalFailure()) return;
+    const pid_t firstHelper = src.helperPid();
+    Frame held;
+    for (int i = 0; i < 3; ++i) {
+        Frame f;
+        ASSERT_EQ(src.next(f, 10000), 0) << src.lastError();
+        if (i < 2) src.release(f);
+        else held = f;  // still being read by the consumer when the camera goes
+    }
+    const uint64_t lastSequence = held.sequence;
+
+    writeSysfs("/sys/bus/platform/drivers/vimc/unbind", "vimc.0");
+    int r = 0, framesAfterUnbind = 0;
+    const int64_t goneBy = monotonicNs() + 20'000'000'000;
+    while (r != -ENODEV && monotonicNs() < goneBy) {
+        Frame f;
+        r = src.next(f, 500);
+        if (r == 0) {
+            src.release(f);  // frames done before the unbind
+            ++framesAfterUnbind;
+        }
+    }
+    ASSERT_EQ(r, -ENODEV) << src.lastError();
+    EXPECT_FALSE(src.connected());
+    EXPECT_GE(src.counters().errors, 1u);
+    EXPECT_NE(src.lastError().find("gone"), std::string::npos) << src.lastError();
+    std::printf("after the unbind: %s\n", src.lastError().c_str());
+    // the held frame's memory stays readable until it is released
+    expectVimcBars(held.image);
+    src.release(held);
+    // while the camera is away, next() keeps saying so, within its timeout
+    for (int i = 0; i < 3; ++i) {
+        Frame f;
+        const int64_t t = monotonicNs();
+        EXPECT_EQ(src.next(f, 200), -ENODEV);
+        EXPECT_LT(monotonicNs() - t, 5'000'000'000);  // 200 ms asked; TCG on a busy host is slow
+    }
+
+    writeSysfs("/sys/bus/platform/drivers/vimc/bind", "vimc.0");
+    Frame f;
+    r = -ENODEV;
+    const int64_t backBy = monotonicNs() + 30'000'000'000;
+    while (r != 0 && monotonicNs() < backBy) r = src.next(f, 1000);
+    ASSERT_EQ(r, 0) << src.lastError();
+    EXPECT_TRUE(src.connected());
+    const auto c = src.counters();
+    EXPECT_EQ(c.reconnects, 1u);
+    EXPECT_GE(c.errors, 1u);  // the helper's end, reported
+    EXPECT_EQ(c.delivered, 100u + 3u + uint64_t(framesAfterUnbind) + 1u);
+    EXPECT_NE(src.helperPid(), firstHelper);
+    EXPECT_GT(f.sequence, lastSequence);  // numbering continues across the gap
+    src.release(f);
+    for (int i = 0; i < 10; ++i) {
+        ASSERT_EQ(src.next(f, 10000), 0) << src.lastError();
+        EXPECT_EQ(f.image.width, 384);
+        if (i == 9) expectVimcBars(f.image);
+        src.release(f);
+    }
+    src.stop();
+}
 
 }  // namespace
 }  // namespace st
