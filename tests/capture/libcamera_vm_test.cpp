@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <new>
 #include <cerrno>
 #include <set>
 #include <string>
@@ -15,6 +17,17 @@
 
 #include "capture/libcamera_source.h"
 #include "core/clock.h"
+
+// Heap allocations made by this thread, to show that streaming allocates nothing per
+// frame in this process (replacing the global operator new is the one portable hook).
+thread_local uint64_t gAllocations = 0;
+void* operator new(size_t n) {
+    ++gAllocations;
+    if (void* p = std::malloc(n ? n : 1)) return p;
+    throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, size_t) noexcept { std::free(p); }
 
 namespace st {
 namespace {
@@ -148,6 +161,14 @@ TEST(LibcameraVimc, StreamsAHundredFramesThenSurvivesAnUnplugAndReconnects) {
     ASSERT_EQ(src.start(), 0) << src.lastError();
     expectAHundredFramesRecyclingTheBuffers(src);
     if (HasFatalFailure()) return;
+    // this process's part of a frame: a datagram in, a view out, a datagram back
+    const uint64_t allocations = gAllocations;
+    for (int i = 0; i < 20; ++i) {
+        Frame f;
+        ASSERT_EQ(src.next(f, 10000), 0) << src.lastError();
+        src.release(f);
+    }
+    EXPECT_EQ(gAllocations, allocations) << "heap allocations while streaming";
     const pid_t firstHelper = src.helperPid();
     Frame held;
     for (int i = 0; i < 3; ++i) {
@@ -195,7 +216,7 @@ TEST(LibcameraVimc, StreamsAHundredFramesThenSurvivesAnUnplugAndReconnects) {
     const auto c = src.counters();
     EXPECT_EQ(c.reconnects, 1u);
     EXPECT_GE(c.errors, 1u);  // the helper's end, reported
-    EXPECT_EQ(c.delivered, 100u + 3u + uint64_t(framesAfterUnbind) + 1u);
+    EXPECT_EQ(c.delivered, 100u + 20u + 3u + uint64_t(framesAfterUnbind) + 1u);
     EXPECT_NE(src.helperPid(), firstHelper);
     EXPECT_GT(f.sequence, lastSequence);  // numbering continues across the gap
     src.release(f);
