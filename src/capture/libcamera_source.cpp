@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 
 #include "capture/libcamera_protocol.h"
 #include "core/clock.h"
@@ -139,6 +140,15 @@ int waitReadable(int fd, int64_t deadlineNs) {
 std::string libcameraHelperPath(const std::string& configured) {
     if (!configured.empty()) return configured;
     if (const char* env = std::getenv("STEREOTRACK_LIBCAMERA_HELPER"); env && *env) return env;
+    // installed beside the program (the package's prefix is chosen at packaging time,
+    // so /usr/sbin/stereotrackd finds /usr/libexec/stereotrack/...), else at the prefix
+    // this build was configured with
+    std::error_code ec;
+    const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        const auto beside = exe.parent_path().parent_path() / "libexec/stereotrack/st-libcamera-helper";
+        if (access(beside.c_str(), X_OK) == 0) return beside.string();
+    }
     if (access(ST_LIBCAMERA_HELPER_INSTALLED, X_OK) == 0) return ST_LIBCAMERA_HELPER_INSTALLED;
     return ST_LIBCAMERA_HELPER_BUILT;
 }

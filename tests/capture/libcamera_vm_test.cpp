@@ -4,11 +4,9 @@
 #include <sys/types.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
-#include <fstream>
-#include <new>
 #include <cerrno>
+#include <cstdio>
+#include <fstream>
 #include <set>
 #include <string>
 #include <vector>
@@ -17,17 +15,8 @@
 
 #include "capture/libcamera_source.h"
 #include "core/clock.h"
+#include "allocation_counter.h"
 
-// Heap allocations made by this thread, to show that streaming allocates nothing per
-// frame in this process (replacing the global operator new is the one portable hook).
-thread_local uint64_t gAllocations = 0;
-void* operator new(size_t n) {
-    ++gAllocations;
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
 
 namespace st {
 namespace {

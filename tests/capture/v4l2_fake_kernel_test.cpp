@@ -12,17 +12,8 @@
 
 #include "capture/v4l2_source.h"
 #include "fake_v4l2_kernel.h"
+#include "allocation_counter.h"
 
-// Heap allocations made by this thread (replacing the global operator new is the one
-// portable hook).
-thread_local uint64_t gAllocations = 0;
-void* operator new(size_t n) {
-    ++gAllocations;
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
 
 namespace st {
 namespace {

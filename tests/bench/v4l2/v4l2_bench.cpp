@@ -12,22 +12,8 @@
 
 #include "capture/v4l2_source.h"
 #include "fake_v4l2_kernel.h"
+#include "allocation_counter.h"
 
-// GCC 12 takes the replaced operator delete's free() for a mismatch with new; the pair
-// is malloc/free throughout, as the standard allows for a replacement.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-namespace {
-uint64_t gAllocations = 0;  // benchmarks run on one thread
-}
-
-void* operator new(size_t n) {
-    ++gAllocations;
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
 
 namespace st {
 namespace {
