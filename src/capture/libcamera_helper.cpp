@@ -10,9 +10,11 @@
 // are never touched here. When the parent closes the socket it stops the camera and
 // exits; when the camera vanishes it says so and exits at once, without Camera::stop()
 // (which aborts in libcamera 0.0.3 after an unplug). libcamera 0.0.3 tells of an unplug
-// mid-stream in none of its signals (seen with vimc: cameraRemoved never came and the
-// camera stayed listed), so it is inferred: a request cancelled while streaming (the
-// pipeline could not queue it: "No such device"), or no frame for STALL_MS.
+// mid-stream in none of its signals (seen with vimc unbound: cameraRemoved never came,
+// the camera stayed listed, and the failed requeue was only logged, "Failed to queue
+// buffer: No such device"), so it is inferred: no frame for STALL_MS. The signals that
+// would say it sooner are watched too: cameraRemoved, the camera leaving the list, a
+// request cancelled while streaming.
 #include <poll.h>
 #include <sys/prctl.h>
 #include <sys/socket.h>

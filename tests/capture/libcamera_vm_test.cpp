@@ -22,6 +22,9 @@ namespace st {
 namespace {
 
 constexpr const char* kVimcSensorB = "platform/vimc.0 Sensor B";
+// vimc sizes: widths multiples of 6 (libcamera vimc pipeline); small, because the
+// guest's one TCG vCPU draws, debayers and scales every frame in the kernel
+constexpr int kWidth = 192, kHeight = 120;
 
 struct Rgb {
     int r, g, b;
@@ -63,9 +66,9 @@ TEST(LibcameraVimc, UnknownCameraListsTheOnesThere) {
 // pipeline's buffers recycled.
 void expectAHundredFramesRecyclingTheBuffers(LibcameraSource& src) {
     ASSERT_TRUE(src.format() == PixelFormat::kRgb24 || src.format() == PixelFormat::kBgr24);
-    EXPECT_EQ(src.width(), 384);
-    EXPECT_EQ(src.height(), 240);
-    EXPECT_GE(src.stride(), 384 * 3);
+    EXPECT_EQ(src.width(), kWidth);
+    EXPECT_EQ(src.height(), kHeight);
+    EXPECT_GE(src.stride(), kWidth * 3);
     std::vector<int64_t> stamps;
     std::vector<uint64_t> sequences;
     std::set<const uint8_t*> buffers;
@@ -75,7 +78,7 @@ void expectAHundredFramesRecyclingTheBuffers(LibcameraSource& src) {
     for (int i = 0; i < kFrames; ++i) {
         Frame f;
         ASSERT_EQ(src.next(f, 10000), 0) << "frame " << i << ": " << src.lastError();
-        ASSERT_EQ(f.image.width, 384);
+        ASSERT_EQ(f.image.width, kWidth);
         stamps.push_back(f.timestampNs);
         sequences.push_back(f.sequence);
         buffers.insert(f.image.data);
@@ -140,8 +143,8 @@ TEST(LibcameraVimc, StreamsAHundredFramesThenSurvivesAnUnplugAndReconnects) {
     cfg.cameraId = kVimcSensorB;
     cfg.format = PixelFormat::kNv12;
     cfg.allowOtherFormat = true;  // vimc: RGB only
-    cfg.width = 384;  // vimc sizes: widths multiples of 6 (libcamera vimc pipeline)
-    cfg.height = 240;
+    cfg.width = kWidth;
+    cfg.height = kHeight;
     cfg.buffers = 4;
     cfg.reconnectMinMs = 100;
     cfg.reconnectMaxMs = 400;
@@ -211,7 +214,7 @@ TEST(LibcameraVimc, StreamsAHundredFramesThenSurvivesAnUnplugAndReconnects) {
     src.release(f);
     for (int i = 0; i < 10; ++i) {
         ASSERT_EQ(src.next(f, 10000), 0) << src.lastError();
-        EXPECT_EQ(f.image.width, 384);
+        EXPECT_EQ(f.image.width, kWidth);
         if (i == 9) expectVimcBars(f.image);
         src.release(f);
     }
