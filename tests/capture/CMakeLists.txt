@@ -27,6 +27,12 @@ if(TARGET st::capture_libcamera)
     MODULES vimc LAUNCHER ${PROJECT_SOURCE_DIR}/tests/vm/with-udev
     TIMEOUT 300)
   set_tests_properties(libcamera_vm_test PROPERTIES FIXTURES_REQUIRED vimc)
+  # the source's side of the helper protocol, with a stand-in helper (no camera here)
+  add_executable(libcamera_fake_helper libcamera_fake_helper.cpp)
+  target_link_libraries(libcamera_fake_helper PRIVATE st::core stereotrack_build_flags)
   st_add_test(libcamera_unit_test SOURCES libcamera_unit_test.cpp DEPS st::capture_libcamera
     LABELS unit)
+  add_dependencies(libcamera_unit_test libcamera_fake_helper)
+  target_compile_definitions(libcamera_unit_test PRIVATE
+    ST_LIBCAMERA_FAKE_HELPER="$<TARGET_FILE:libcamera_fake_helper>")
 endif()

@@ -1,11 +1,18 @@
 // The libcamera source where there is no camera of that name (the build host has no
 // media devices; a developer machine may have a webcam, so "no camera at all" is only
 // asserted when libcamera lists none).
+#include <unistd.h>
+
 #include <cerrno>
+#include <cstdlib>
+#include <fstream>
+#include <string>
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.h"
 #include "capture/libcamera_source.h"
+#include "core/clock.h"
 
 namespace st {
 namespace {
@@ -46,6 +53,100 @@ TEST(LibcameraSource, AHelperThatEndsEarlyIsAnErrorSayingHow) {
     EXPECT_EQ(src.start(), -EIO);
     EXPECT_NE(src.lastError().find("exited with status 1"), std::string::npos) << src.lastError();
     EXPECT_EQ(src.helperPid(), -1);
+}
+
+// The source's own side of the helper protocol, with a stand-in helper below it
+// (libcamera_fake_helper.cpp: memfd buffers, a camera that is there while a file is).
+class LibcameraSourceOnAFakeHelper : public ::testing::Test {
+protected:
+    void SetUp() override {
+        cameraFile_ = ::testing::TempDir() + "fake-camera-" + std::to_string(getpid());
+        plug();
+        setenv("ST_FAKE_CAMERA", cameraFile_.c_str(), 1);
+        cfg_.cameraId = "fake/camera 0";
+        cfg_.format = PixelFormat::kGrey;
+        cfg_.helper = ST_LIBCAMERA_FAKE_HELPER;
+        cfg_.reconnectMinMs = 10;
+        cfg_.reconnectMaxMs = 40;
+    }
+    void TearDown() override { unlink(cameraFile_.c_str()); }
+    void plug() { std::ofstream(cameraFile_) << "here"; }
+    void unplug() { unlink(cameraFile_.c_str()); }
+
+    std::string cameraFile_;
+    LibcameraConfig cfg_;
+};
+
+TEST_F(LibcameraSourceOnAFakeHelper, FramesAreThePassedBuffersRecycledWithoutAllocation) {
+    LibcameraSource src(cfg_);
+    ASSERT_EQ(src.start(), 0) << src.lastError();
+    EXPECT_EQ(src.format(), PixelFormat::kGrey);
+    EXPECT_EQ(src.width(), 64);
+    EXPECT_EQ(src.name(), "fake/camera 0");
+    Frame f;
+    ASSERT_EQ(src.next(f, 5000), 0) << src.lastError();
+    uint64_t previous = f.sequence;
+    src.release(f);
+    const uint64_t allocations = gAllocations;
+    for (int i = 0; i < 1000; ++i) {
+        ASSERT_EQ(src.next(f, 5000), 0) << src.lastError();
+        // the helper filled buffer i with i + 1: the view is of that buffer, mapped here
+        const int index = f.bufferId & (LibcameraSource::kMaxBuffers - 1);
+        ASSERT_EQ(f.image.row(47)[63], index + 1);
+        ASSERT_EQ(f.sequence, previous + 1);
+        previous = f.sequence;
+        src.release(f);
+    }
+    EXPECT_EQ(gAllocations, allocations) << "heap allocations while streaming";
+    EXPECT_EQ(src.counters().delivered, 1001u);
+    EXPECT_EQ(src.counters().errors, 0u);
+    src.stop();
+    EXPECT_EQ(src.helperPid(), -1);
+}
+
+TEST_F(LibcameraSourceOnAFakeHelper, TheHelperAbortingIsReportedAndItIsRespawnedWhenTheCameraIsBack) {
+    LibcameraSource src(cfg_);
+    ASSERT_EQ(src.start(), 0) << src.lastError();
+    const pid_t first = src.helperPid();
+    Frame held;
+    ASSERT_EQ(src.next(held, 5000), 0);
+    const uint64_t lastSequence = held.sequence;
+    const int heldValue = held.image.row(0)[0];
+
+    unplug();  // the fake helper aborts, as libcamera 0.0.3 does
+    Frame f;
+    int r = 0;
+    for (int i = 0; i < 100 && r != -ENODEV; ++i) {
+        r = src.next(f, 100);
+        if (r == 0) src.release(f);
+    }
+    ASSERT_EQ(r, -ENODEV);
+    EXPECT_FALSE(src.connected());
+    EXPECT_EQ(src.counters().errors, 1u);
+    EXPECT_NE(src.lastError().find("SIGABRT"), std::string::npos) << src.lastError();
+    EXPECT_EQ(held.image.row(0)[0], heldValue);  // a held frame outlives its helper
+    src.release(held);
+    // away: each call says so within its timeout, while helpers are tried with backoff
+    for (int i = 0; i < 5; ++i) {
+        const int64_t t = monotonicNs();
+        EXPECT_EQ(src.next(f, 50), -ENODEV);
+        EXPECT_LT(monotonicNs() - t, 2'000'000'000);
+    }
+    EXPECT_NE(src.lastError().find("fake: no camera"), std::string::npos) << src.lastError();
+
+    plug();
+    r = -ENODEV;
+    for (int i = 0; i < 100 && r != 0; ++i) r = src.next(f, 100);
+    ASSERT_EQ(r, 0) << src.lastError();
+    EXPECT_TRUE(src.connected());
+    EXPECT_NE(src.helperPid(), first);
+    EXPECT_EQ(src.counters().reconnects, 1u);
+    EXPECT_GT(f.sequence, lastSequence);  // numbering continues
+    src.release(f);
+    for (int i = 0; i < 10; ++i) {
+        ASSERT_EQ(src.next(f, 5000), 0);
+        src.release(f);
+    }
 }
 
 }  // namespace
