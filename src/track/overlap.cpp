@@ -35,6 +35,22 @@ void FrameMask::add(const ClassMask& mask, const Rect& window) {
         }
 }
 
+bool sameShapeScaled(const BlobShape& last, const Blob& blob, int frames, double maxStep) {
+    if (!last.valid() || frames < 1 || blob.area <= 0) return false;
+    const double step = double(blob.area) / last.area;
+    const double bound = std::pow(maxStep, frames);
+    if (step > bound || step < 1 / bound) return false;
+    // Box: both sides scale by sqrt(step), within a pixel and a half of rounding.
+    const double s = std::sqrt(step);
+    if (std::abs(blob.bbox.width - last.width * s) > 1.5 + 0.03 * blob.bbox.width) return false;
+    if (std::abs(blob.bbox.height - last.height * s) > 1.5 + 0.03 * blob.bbox.height) return false;
+    // Scale-free moments (mu / area; for a disc mu20 = mu02 = area / 4 pi).
+    const double a = double(blob.area), trace = (last.mu20 + last.mu02) / last.area;
+    const double d = std::abs(blob.mu20 / a - last.mu20 / last.area) + std::abs(blob.mu02 / a - last.mu02 / last.area) +
+                     2 * std::abs(blob.mu11 / a - last.mu11 / last.area);
+    return d <= 0.06 * trace;
+}
+
 void collectEdges(const FrameMask& mask, int cls, const Rect& region, std::vector<EdgePoint>& out) {
     // The frame's own border is where the view ends, not where the target does.
     const Rect c = intersect(region, inflate(mask.bounds(), -1));

@@ -8,6 +8,7 @@
 
 #include "core/rect.h"
 #include "track/tracker.h"
+#include "vision/blob.h"
 #include "vision/class_mask.h"
 
 namespace st::track {
@@ -53,6 +54,26 @@ struct RegionCentroid {
 RegionCentroid centroidNear(const FrameMask& mask, int cls, const Rect& region, Point2 centre,
                             double radius, std::span<const Point2> otherCentres = {},
                             std::span<const double> otherRadii = {});
+
+// A blob's size and scale-free shape, kept from the last frame a target was alone and
+// whole in it.
+struct BlobShape {
+    double area = 0, width = 0, height = 0;  // pixels, bounding box
+    double mu20 = 0, mu11 = 0, mu02 = 0;      // second central moments / area
+    int64_t frame = -1;                       // -1: none
+    bool valid() const { return frame >= 0 && area > 0; }
+};
+
+// Merge detection's exception (§4.3, "blob size jumps"): is `blob` the target of
+// `last`, `frames` frames later, only larger or smaller - nearing or leaving the camera,
+// up to `maxStep` in area per frame? A target nearing the camera grows by up to 20 % a
+// frame at 0.6 m, faster than any smoothed area follows, so the area jump alone cannot
+// tell growth from a same-coloured neighbour joining. The shape can: growth scales the
+// bounding box by the square root of the area change on both axes and leaves the
+// scale-free second moments (mu / area) as they were; anything joining the blob adds
+// area off-centre, which changes the moments (a neighbour of 5 % of the area at one
+// radius from the centre moves them by ~8 %) and the box on one side.
+bool sameShapeScaled(const BlobShape& last, const Blob& blob, int frames, double maxStep = 1.5);
 
 // Boundary elimination between touching targets (Fig. 12): the pixel goes to the target
 // of least power distance |p - c|^2 - r^2 (the radical axis of the two discs: their

@@ -30,9 +30,16 @@ struct TargetTrack {
     // Stacked inside one blob with another target (paper 1 §4.4).
     bool collapsed = false;
     Point2 collapsedAt, expectedDirection;
+    // The last blob it was measured in alone and whole (frame -1: none since reset):
+    // what a blob of the same shape, larger or smaller, is compared with.
+    BlobShape last;
 };
 
 double radiusOf(double area) { return std::sqrt(std::max(area, 1.0) / M_PI); }
+
+BlobShape shapeOf(const Blob& b, int64_t frame) {
+    return {double(b.area), double(b.bbox.width), double(b.bbox.height), b.mu20, b.mu11, b.mu02, frame};
+}
 
 }  // namespace
 
@@ -236,6 +243,7 @@ void Tracker::Impl::resetTarget(TargetTrack& t, Point2 p, double area) {
     t.collapsed = false;
     t.outline.clear();
     t.outlineWhole = false;
+    t.last = {};
 }
 
 void Tracker::Impl::accept(TargetTrack& t, Point2 p, float confidence, bool merged) {
@@ -273,10 +281,17 @@ void Tracker::Impl::measureGroup(int j) {
                            (b.bbox.width <= t.boxWidth + 2.5 && b.bbox.height <= t.boxHeight + 2.5);
         // Cut by the frame's edge: the blob's centroid is off, the visible outline is not.
         const bool inside = insideFrame(b.bbox);
-        // (Unless the outline itself was taken from a cut blob: then it is no better.)
-        const bool cutWithoutOutline = !inside && !t.outlineWhole;
-        const bool sized = (ratio <= config.mergeAreaRatio && ratio >= config.partialAreaRatio && boxed && inside) ||
-                           (cutWithoutOutline && ratio <= config.mergeAreaRatio && ratio > 1.0);  // entering the view
+        const bool expectedSize = ratio <= config.mergeAreaRatio && ratio >= config.partialAreaRatio && boxed && inside;
+        // Larger or smaller than expected, but the same shape as the last time it was
+        // alone, scaled: nearing or leaving the camera faster than the smoothed size
+        // follows, neither merged nor partly hidden.
+        const bool scaled = config.scaledShapeRule && inside && !expectedSize &&
+                            sameShapeScaled(t.last, b, int(std::min<int64_t>(frameIndex - t.last.frame, 3)));
+        // Seen only cut by the frame's edge so far (then its outline is no better than the
+        // blob's centroid): its size is not known, the blob grows as it comes into view (as
+        // fast as it moves), and when first whole, that is its size.
+        const bool entering = !inside && !t.outlineWhole && ratio > 1.0 && ratio <= config.mergeAreaRatio;
+        const bool sized = expectedSize || scaled || entering;
         if (!t.sizeKnown) t.area = double(b.area);
         // Smaller but showing its whole outline (moving away from the camera): alone.
         bool whole = false;
@@ -294,7 +309,13 @@ void Tracker::Impl::measureGroup(int j) {
             if (config.threeCentroid) p = threeCentroid(previous, mask, b.cls, b.bbox);
             accept(t, p, 1.0f, false);
             t.area += 0.3 * (double(b.area) - t.area);
+            if (scaled) {
+                // The size has changed: the lagging average would call the next frame a merge.
+                t.area = double(b.area);
+                t.boxWidth = 0;
+            }
             t.radius = radiusOf(t.area);
+            t.last = inside ? shapeOf(b, frameIndex) : BlobShape{};
             if (t.boxWidth <= 0) {
                 t.boxWidth = b.bbox.width;
                 t.boxHeight = b.bbox.height;
@@ -524,6 +545,17 @@ void Tracker::Impl::reacquire(bool fullFrame) {
         if (best < 0) continue;
         claimed[size_t(best)] = 1;
         const Blob& b = blobs[size_t(best)];
+        if (!insideFrame(b.bbox) && t.initialised && t.outlineWhole && t.outline.valid()) {
+            // Coming back into view past the frame's edge: the outline and size it had
+            // when last seen whole find it better than the cut blob (whose centroid is
+            // off by up to half a radius) until it is whole again.
+            OutlineTemplate whole = std::move(t.outline);
+            const double area = t.area;
+            resetTarget(t, {b.cx, b.cy}, area);
+            t.outline = std::move(whole);
+            t.outlineWhole = true;
+            continue;
+        }
         resetTarget(t, {b.cx, b.cy}, double(b.area));
         t.outline.build(mask, b.cls, b.bbox, {b.cx, b.cy}, scratch);
         t.outlineWhole = insideFrame(b.bbox);

@@ -55,6 +55,10 @@ struct TrackerConfig {
     // Merge detection: a blob whose area exceeds this multiple of the target's expected
     // area holds more than the target (another target or a same-coloured distractor).
     double mergeAreaRatio = 1.3;
+    // ... unless it is the target's last isolated blob scaled (same box proportions and
+    // scale-free moments, area within 1.5x a frame): nearing or leaving the camera
+    // (off: size changes read as merges or partial hiding; tests only).
+    bool scaledShapeRule = true;
     // A blob smaller than this fraction of the expected area is partly hidden (a prop,
     // the frame's edge): the target is found by the outline it still shows.
     double partialAreaRatio = 0.92;

@@ -158,10 +158,10 @@ TEST(StereoAccuracy, DepthSweepWithinOnePercentOfDistance) {
 
 // The same through the tracker (one per camera, search windows, prediction), as the
 // daemon measures: only targets the tracker reports as measured and alone count.
-// Known gap (docs/ACCURACY.md): a ball growing fast as it nears the camera, or entering
-// past the image border, trips the tracker's merge rule (area > 1.3x expected) and is
-// reported merged or lost, so the 0.5-1.5 m bins get few or no measurements; where the
-// tracker does measure, the 1 % floor holds. The coverage floor below is the measured level.
+// A ball growing as it nears the camera is told from a merge by its shape (the tracker's
+// scaled-shape rule), so every half-metre bin from 0.5 m to 4 m holds measurements.
+// Still missing against whole-frame segmentation: the right camera's red ball entering
+// past the image border is reported merged until it recedes (docs/TRACKING.md).
 TEST(StereoAccuracy, TrackedTargetsWithinOnePercentOfDistance) {
     track::TrackerConfig tc;
     tc.segmenter = ballClasses();
@@ -182,9 +182,10 @@ TEST(StereoAccuracy, TrackedTargetsWithinOnePercentOfDistance) {
             ++tracked;
         }
         return n;
-    }, /*everyDepth=*/false);
+    }, /*everyDepth=*/true);
+    std::printf("  %llu of 540 target-frames measured alone by the tracker\n", (unsigned long long)tracked);
     EXPECT_GT(tracker[0].stats().windowPixels, 0u);
-    EXPECT_GE(tracked, 340u);  // of 2 x 3 x 90 target-frames; measured 355
+    EXPECT_GE(tracked, 430u);  // of 2 x 3 x 90 target-frames; measured 450
 }
 
 }  // namespace

@@ -164,5 +164,62 @@ TEST(OutlineMatch, FindsAPartlyHiddenTargetByItsVisibleOutline) {
     EXPECT_GT(std::abs(blob.centre.x - 63), 8);
 }
 
+// The blob of the mask's class-0 pixels (area, box, central moments / area).
+Blob blobOf(const FrameMask& m) {
+    Blob b;
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+    for (int y = 0; y < m.height(); ++y)
+        for (int x = 0; x < m.width(); ++x)
+            if (m.test(0, x, y)) {
+                ++b.area;
+                sx += x, sy += y, sxx += double(x) * x, sxy += double(x) * y, syy += double(y) * y;
+            }
+    const double n = double(b.area);
+    b.cx = sx / n;
+    b.cy = sy / n;
+    b.mu20 = sxx / n - b.cx * b.cx;
+    b.mu11 = sxy / n - b.cx * b.cy;
+    b.mu02 = syy / n - b.cy * b.cy;
+    b.bbox = boxOf(m);
+    return b;
+}
+
+BlobShape shapeOf(const Blob& b) {
+    return {double(b.area), double(b.bbox.width), double(b.bbox.height), b.mu20, b.mu11, b.mu02, 0};
+}
+
+TEST(MergeDetection, AScaledCopyOfTheLastBlobIsTheTargetGrowingNotAMerge) {
+    // A disc nearing the camera grows 20 % in area a frame; the area rule (> 1.3x the
+    // smoothed size) and the extent rule (+2.5 px) both call that a merge, the shape
+    // does not. A same-coloured neighbour joining, or a prop hiding part of it, changes
+    // the shape and stays a merge / partial.
+    for (double r : {6.0, 12.0, 30.0}) {
+        const Blob last = blobOf(maskOf(160, 160, {{80.3, 79.6, r}}));
+        const double g = std::sqrt(1.2);
+        EXPECT_TRUE(sameShapeScaled(shapeOf(last), blobOf(maskOf(160, 160, {{80.1, 80.2, r * g}})), 1)) << r;
+        EXPECT_TRUE(sameShapeScaled(shapeOf(last), blobOf(maskOf(160, 160, {{80.1, 80.2, r / g}})), 1)) << r;
+        // Two frames of growth are allowed when it was not seen alone in between.
+        EXPECT_TRUE(sameShapeScaled(shapeOf(last), blobOf(maskOf(160, 160, {{80, 80, r * g * g}})), 2)) << r;
+        EXPECT_FALSE(sameShapeScaled(shapeOf(last), blobOf(maskOf(160, 160, {{80, 80, r * 1.5}})), 1)) << r;
+    }
+    const Disc target{80, 80, 20};
+    const Blob last = blobOf(maskOf(160, 160, {target}));
+    // A neighbour of 5 % of the area touching it; the disc grown a little at once.
+    const Disc grown{80, 80, 20 * std::sqrt(1.1)};
+    EXPECT_FALSE(sameShapeScaled(shapeOf(last), blobOf(maskOf(160, 160, {grown, {80 + 22 + 4, 80, 4.5}})), 1));
+    EXPECT_FALSE(sameShapeScaled(shapeOf(last), blobOf(maskOf(160, 160, {grown, {80 + 18, 80 + 18, 6}})), 1));
+    // Another target of the same size overlapping half of it.
+    EXPECT_FALSE(sameShapeScaled(shapeOf(last), blobOf(maskOf(160, 160, {target, {100, 80, 20}})), 1));
+    // A prop hiding its right third.
+    FrameMask hidden = maskOf(160, 160, {target});
+    for (int y = 0; y < 160; ++y)
+        for (int x = 87; x < 160; ++x) hidden.set(1, x, y);
+    FrameMask cut(160, 160);
+    for (int y = 0; y < 160; ++y)
+        for (int x = 0; x < 87; ++x)
+            if (hidden.test(0, x, y)) cut.set(0, x, y);
+    EXPECT_FALSE(sameShapeScaled(shapeOf(last), blobOf(cut), 1));
+}
+
 }  // namespace
 }  // namespace st::track

@@ -3,8 +3,9 @@
 // from clicks on the first frame). Prints the comparison table of docs/TRACKING.md.
 //
 // What is asserted: on every scenario the tracker has no more identity swaps and
-// more coverage than the baseline; the issue's floors (zero swaps, >= 98 % of frames
-// within 2 px, re-acquisition <= 3 frames) on the scenarios where they hold today;
+// more coverage than the baseline; each of the issue's floors (zero swaps, >= 98 % of
+// frames within 2 px, re-acquisition <= 3 frames) on every scenario where it holds,
+// the measured level (a little below) where it does not;
 // fast motion followed without loss in windows <= 1/16 of the frame. The scenarios
 // below the floors are listed in docs/TRACKING.md with the cause (not done).
 #include <gtest/gtest.h>
@@ -16,23 +17,29 @@
 namespace st::track::testing {
 namespace {
 
+// The issue's floors (issue 5, acceptance 1).
+constexpr double kFloorCoverage = 0.98;
+constexpr int kFloorSwaps = 0, kFloorReacquisition = 3;
+
 struct Expect {
     const char* scenario;
-    bool floors;          // the issue's acceptance floors hold
-    double minCoverage;   // regression guard where they do not (measured - margin)
+    // Each the floor where it holds, else a regression guard a little below the measured
+    // level (docs/TRACKING.md gives the cause per scenario).
+    double minCoverage;
     int maxSwaps;
+    int maxReacquisition;
 };
 
-// Measured 2026-12-15 (docs/TRACKING.md); guards sit a little below.
+// Measured 2026-12-15 (docs/TRACKING.md).
 constexpr Expect kScenarios[] = {
-    {"hands_clap_cross", true, 0.98, 0},
-    {"gripper_distractors", true, 0.98, 0},
-    {"occluder_pass", true, 0.98, 0},
-    {"tpose_hands_cross_face", false, 0.95, 1},
-    {"three_merge", false, 0.87, 2},
-    {"illumination_half", false, 0.89, 1},
-    {"hand_over_face", false, 0.86, 1},
-    {"feet_stepping", false, 0.40, 3},
+    {"hands_clap_cross", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
+    {"gripper_distractors", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
+    {"occluder_pass", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
+    {"tpose_hands_cross_face", 0.95, 1, kFloorReacquisition},
+    {"three_merge", 0.87, 2, 5},
+    {"illumination_half", 0.89, 1, kFloorReacquisition},
+    {"hand_over_face", 0.94, kFloorSwaps, kFloorReacquisition},
+    {"feet_stepping", 0.40, 3, 65},
 };
 
 TEST(ScenarioAccuracy, TrackerAgainstNaiveBaseline) {
@@ -53,11 +60,7 @@ TEST(ScenarioAccuracy, TrackerAgainstNaiveBaseline) {
         EXPECT_LE(c.tracker.swaps, c.naive.swaps) << e.scenario;
         EXPECT_GE(c.tracker.coverage(), e.minCoverage) << e.scenario;
         EXPECT_LE(c.tracker.swaps, e.maxSwaps) << e.scenario;
-        if (e.floors) {
-            EXPECT_EQ(c.tracker.swaps, 0) << e.scenario;
-            EXPECT_GE(c.tracker.coverage(), 0.98) << e.scenario;
-            EXPECT_LE(c.tracker.worstReacquisition, 3) << e.scenario;
-        }
+        EXPECT_LE(c.tracker.worstReacquisition, e.maxReacquisition) << e.scenario;
         EXPECT_LE(c.maxWindowArea, 640 * 480 / 16) << e.scenario;
     }
     std::printf("\n%s", table.c_str());

@@ -54,6 +54,35 @@ TEST(MergeDetection, TargetPassingASameColouredDistractorStaysOnTarget) {
     }
 }
 
+TEST(MergeDetection, TargetNearingTheCameraIsMeasuredAloneWhileItGrows) {
+    // A ball flying at the camera: its radius grows 7 % a frame (15 % in area), from 6
+    // to 26 px, while it drifts sideways. Measured alone (its blob centroid) throughout;
+    // without the scaled-shape rule the growth reads as a merge within a few frames and
+    // the target is "found" by its outline inside itself, merged and off.
+    for (bool rule : {true, false}) {
+        TrackerConfig c = discConfig(320, 240, 1);
+        c.scaledShapeRule = rule;
+        Tracker tracker(c);
+        auto disc = [](int f) { return Disc{100 + 2.0 * f, 120 - 0.5 * f, 6 * std::pow(1.07, f)}; };
+        tracker.initialiseAt(0, {disc(0).x, disc(0).y});
+        Image image(320, 240, PixelFormat::kRgb24);
+        int merged = 0;
+        double worst = 0;
+        for (int f = 0; f < 22; ++f) {
+            drawDiscs(image, {disc(f)});
+            const Observation o = tracker.update(image.view())[0];
+            merged += o.merged || o.state != TargetState::kTracked;
+            worst = std::max(worst, std::hypot(o.position.x - disc(f).x, o.position.y - disc(f).y));
+        }
+        if (rule) {
+            EXPECT_EQ(merged, 0);
+            EXPECT_LT(worst, 0.5);
+        } else {
+            EXPECT_GE(merged, 10);
+        }
+    }
+}
+
 TEST(Split, TwoTargetsTaughtInsideOneBlobAreSplitAtQuarterPoints) {
     // Two targets clicked on two touching discs that form one blob: without outlines yet
     // the paper's 1/4 - 3/4 split places them; the blob centroid would put both in the
