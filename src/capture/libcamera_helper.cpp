@@ -80,23 +80,7 @@ std::optional<lc::PixelFormat> toLibcamera(PixelFormat f) {
 
 template <typename Message>
 void sendMessage(const Message& m, const int* fds = nullptr, int fdCount = 0) {
-    iovec iov{const_cast<Message*>(&m), sizeof m};
-    msghdr msg{};
-    msg.msg_iov = &iov;
-    msg.msg_iovlen = 1;
-    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(int) * ipc::kMaxBuffers)] = {};
-    if (fdCount > 0) {
-        msg.msg_control = control;
-        msg.msg_controllen = CMSG_SPACE(sizeof(int) * size_t(fdCount));
-        cmsghdr* c = CMSG_FIRSTHDR(&msg);
-        c->cmsg_level = SOL_SOCKET;
-        c->cmsg_type = SCM_RIGHTS;
-        c->cmsg_len = CMSG_LEN(sizeof(int) * size_t(fdCount));
-        std::memcpy(CMSG_DATA(c), fds, sizeof(int) * size_t(fdCount));
-    }
-    // the parent gone: nothing left to do
-    while (sendmsg(kSocket, &msg, MSG_NOSIGNAL) < 0)
-        if (errno != EINTR) _exit(0);
+    if (!ipc::sendMessage(kSocket, m, fds, fdCount)) _exit(0);  // the parent gone: nothing left to do
 }
 
 [[noreturn]] void fail(int error, const std::string& text) {

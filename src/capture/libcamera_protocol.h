@@ -7,7 +7,11 @@
 // Why a child at all: libcamera 0.0.3 (Debian 12) aborts the process inside
 // Camera::stop() when the camera's device vanishes mid-stream; in a child only the
 // child dies, and the parent reports it and starts a new child when the camera is back.
+#include <sys/socket.h>
+
+#include <cerrno>
 #include <cstdint>
+#include <cstring>
 
 namespace st::libcamera_ipc {
 
@@ -68,5 +72,28 @@ struct Release {
 constexpr size_t kMaxMessage = 1024;
 static_assert(sizeof(Configured) <= kMaxMessage && sizeof(Error) <= kMaxMessage &&
               sizeof(Camera) <= kMaxMessage);
+
+// Sends one message with up to kMaxBuffers descriptors attached (the helpers' side).
+// False when the peer is gone.
+template <typename Message>
+bool sendMessage(int socket, const Message& m, const int* fds = nullptr, int fdCount = 0) {
+    iovec iov{const_cast<Message*>(&m), sizeof m};
+    msghdr msg{};
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(int) * kMaxBuffers)] = {};
+    if (fdCount > 0) {
+        msg.msg_control = control;
+        msg.msg_controllen = CMSG_SPACE(sizeof(int) * size_t(fdCount));
+        cmsghdr* c = CMSG_FIRSTHDR(&msg);
+        c->cmsg_level = SOL_SOCKET;
+        c->cmsg_type = SCM_RIGHTS;
+        c->cmsg_len = CMSG_LEN(sizeof(int) * size_t(fdCount));
+        std::memcpy(CMSG_DATA(c), fds, sizeof(int) * size_t(fdCount));
+    }
+    while (sendmsg(socket, &msg, MSG_NOSIGNAL) < 0)
+        if (errno != EINTR) return false;
+    return true;
+}
 
 }  // namespace st::libcamera_ipc
