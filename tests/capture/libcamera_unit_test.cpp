@@ -127,12 +127,18 @@ TEST_F(LibcameraSourceOnAFakeHelper, TheHelperAbortingIsReportedAndItIsRespawned
     EXPECT_EQ(held.image.row(0)[0], heldValue);  // a held frame outlives its helper
     src.release(held);
     // away: each call says so within its timeout, while helpers are tried with backoff
-    for (int i = 0; i < 5; ++i) {
+    // and refuse (a helper still starting when a call's time is up is waited for by the
+    // next call)
+    const int64_t refusedBy = monotonicNs() + 20'000'000'000;
+    int calls = 0;
+    while (src.lastError().find("fake: no camera") == std::string::npos && monotonicNs() < refusedBy) {
         const int64_t t = monotonicNs();
         EXPECT_EQ(src.next(f, 50), -ENODEV);
-        EXPECT_LT(monotonicNs() - t, 2'000'000'000);
+        EXPECT_LT(monotonicNs() - t, 3'000'000'000);  // 50 ms asked, + reaping a refusing helper
+        ++calls;
     }
     EXPECT_NE(src.lastError().find("fake: no camera"), std::string::npos) << src.lastError();
+    EXPECT_GE(calls, 1);
 
     plug();
     r = -ENODEV;

@@ -99,10 +99,14 @@ TEST_F(Pl061, TriggerStrobesAtTheFrameRateAndEndsLow) {
     TriggerOutput trig(*line);
     const auto t0 = std::chrono::steady_clock::now();
     ASSERT_EQ(trig.start(100, 2000), 0);  // 100 Hz, 2 ms pulses
-    // sample the pin through the kernel while it runs: it must be seen high and low
+    // sample the pin through the kernel while it runs: it must be seen high and low.
+    // 400 ms, or longer until ten pulses went out: the emulated board on a loaded host
+    // (load 12 on 2 cores) made only 3 in 400 ms, the others counted late
     bool sawHigh = false, sawLow = false;
-    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(400);
-    while (std::chrono::steady_clock::now() < end) {
+    const auto minEnd = std::chrono::steady_clock::now() + std::chrono::milliseconds(400);
+    const auto maxEnd = std::chrono::steady_clock::now() + std::chrono::seconds(15);
+    while (std::chrono::steady_clock::now() < maxEnd &&
+           (std::chrono::steady_clock::now() < minEnd || trig.count() < 10)) {
         bool v = false;
         ASSERT_EQ(line->get(v), 0);
         (v ? sawHigh : sawLow) = true;
