@@ -63,6 +63,100 @@ void collectEdges(const FrameMask& mask, int cls, const Rect& region, std::vecto
         }
 }
 
+namespace {
+
+// Luminance at (x, y), in units of one grey level per channel summed over three (so a
+// step of s grey levels per channel reads 3 s in every format), -1 where there is none.
+int lumaAt(const ImageView& f, int x, int y) {
+    const uint8_t* row = f.row(y);
+    switch (f.format) {
+        case PixelFormat::kGrey:
+        case PixelFormat::kNv12:
+            return 3 * row[x];
+        case PixelFormat::kRgb24:
+        case PixelFormat::kBgr24:
+            return row[3 * x] + row[3 * x + 1] + row[3 * x + 2];
+        case PixelFormat::kYuyv:
+            return 3 * row[2 * x];
+        case PixelFormat::kUyvy:
+            return 3 * row[2 * x + 1];
+        default:
+            return -1;
+    }
+}
+
+}  // namespace
+
+void collectShadingEdges(const ImageView& frame, const FrameMask& mask, int cls, const Rect& region,
+                         double minContrast, std::vector<EdgePoint>& out) {
+    if (isBayer(frame.format) || frame.empty()) return;
+    // Margins: one pixel for the blur, one for the Sobel stencil, one for the thinning.
+    const Rect c = intersect(region, inflate(intersect(frame.bounds(), mask.bounds()), -4));
+    if (c.empty()) return;
+    const Rect g = inflate(c, 3);
+    const int gw = g.width, gh = g.height;
+    thread_local std::vector<int16_t> luma;
+    thread_local std::vector<int32_t> blurred, mag;
+    thread_local std::vector<int8_t> dir;
+    luma.assign(size_t(gw) * size_t(gh), 0);
+    for (int y = 0; y < gh; ++y)
+        for (int x = 0; x < gw; ++x) luma[size_t(y) * size_t(gw) + size_t(x)] = int16_t(lumaAt(frame, g.x + x, g.y + y));
+    // 3x3 box blur (sum of nine): the sensor noise would otherwise make ridges of its own.
+    blurred.assign(size_t(gw) * size_t(gh), 0);
+    for (int y = 1; y < gh - 1; ++y)
+        for (int x = 1; x < gw - 1; ++x) {
+            int32_t sum = 0;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) sum += luma[size_t(y + dy) * size_t(gw) + size_t(x + dx)];
+            blurred[size_t(y) * size_t(gw) + size_t(x)] = sum;
+        }
+    auto B = [&](int x, int y) { return blurred[size_t(y - g.y) * size_t(gw) + size_t(x - g.x)]; };
+    // The threshold follows the light: a shading step is a fraction of the brightness.
+    int64_t sum = 0, count = 0;
+    for (int y = c.y; y < c.bottom(); ++y)
+        for (int x = c.x; x < c.right(); ++x)
+            if (mask.test(cls, x, y)) {
+                sum += luma[size_t(y - g.y) * size_t(gw) + size_t(x - g.x)];
+                ++count;
+            }
+    if (count == 0) return;
+    // Sobel (weights 8 per unit gradient) of the blur (sum of 9) of the three channels'
+    // sum: a relative gradient q of a mean luminance (3 channels) m reads 72 q m.
+    const int64_t threshold = int64_t(72 * minContrast * double(sum) / double(count));
+    mag.assign(size_t(gw) * size_t(gh), 0);
+    dir.assign(size_t(gw) * size_t(gh), 0);
+    // Only where the blur and the stencil stay inside the class: the blob's own border is
+    // the mask's edge already.
+    auto inClassAround = [&](int x, int y) {
+        for (int dy = -2; dy <= 2; ++dy)
+            for (int dx = -2; dx <= 2; ++dx)
+                if (!mask.test(cls, x + dx, y + dy)) return false;
+        return true;
+    };
+    for (int y = c.y - 1; y < c.bottom() + 1; ++y)
+        for (int x = c.x - 1; x < c.right() + 1; ++x) {
+            if (!inClassAround(x, y)) continue;
+            const int64_t gx = (B(x + 1, y - 1) + 2 * B(x + 1, y) + B(x + 1, y + 1)) - (B(x - 1, y - 1) + 2 * B(x - 1, y) + B(x - 1, y + 1));
+            const int64_t gy = (B(x - 1, y + 1) + 2 * B(x, y + 1) + B(x + 1, y + 1)) - (B(x - 1, y - 1) + 2 * B(x, y - 1) + B(x + 1, y - 1));
+            const size_t i = size_t(y - g.y) * size_t(gw) + size_t(x - g.x);
+            mag[i] = int32_t(std::abs(gx) + std::abs(gy));
+            // Direction across the step, quantised: 0 horizontal, 1 vertical, 2 and 3 diagonals.
+            const int64_t ax = std::abs(gx), ay = std::abs(gy);
+            dir[i] = int8_t(2 * ax < ay ? 1 : 2 * ay < ax ? 0 : (gx > 0) == (gy > 0) ? 2 : 3);
+        }
+    static constexpr int kAcross[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
+    for (int y = c.y; y < c.bottom(); ++y)
+        for (int x = c.x; x < c.right(); ++x) {
+            const size_t i = size_t(y - g.y) * size_t(gw) + size_t(x - g.x);
+            const int32_t m = mag[i];
+            if (m < threshold) continue;
+            const int ax = kAcross[dir[i]][0], ay = kAcross[dir[i]][1];
+            const int32_t before = mag[size_t(y - ay - g.y) * size_t(gw) + size_t(x - ax - g.x)];
+            const int32_t after = mag[size_t(y + ay - g.y) * size_t(gw) + size_t(x + ax - g.x)];
+            if (m >= before && m > after) out.push_back({int16_t(x), int16_t(y)});
+        }
+}
+
 int boundaryOwner(Point2 pixel, Point2 self, double selfRadius, std::span<const Point2> centres,
                   std::span<const double> radii) {
     // Power distance d^2 - r^2: for touching discs the split is their common tangent,

@@ -6,6 +6,7 @@
 #include <span>
 #include <vector>
 
+#include "core/image.h"
 #include "core/rect.h"
 #include "track/tracker.h"
 #include "vision/blob.h"
@@ -43,6 +44,17 @@ struct EdgePoint {
 // Pixels of class `cls` inside `region` with a 4-neighbour outside the class, except on
 // the frame's outermost rows and columns (a target cut by the frame has no edge there).
 void collectEdges(const FrameMask& mask, int cls, const Rect& region, std::vector<EdgePoint>& out);
+
+// Edges the class mask cannot show: inside the blob of class `cls` in `region`, where
+// a same-coloured target in front of another (a hand over the face) is told apart by
+// the step in shading along its rim (its surface turns away from the light there, the
+// one behind does not). Pixels at least two pixels inside the class whose luminance
+// gradient (3x3 blur, Sobel, |gx| + |gy| per pixel) is at least `minContrast` of the
+// class pixels' mean luminance there (shading scales with the light, sensor noise does
+// not), thinned to the ridge across the step. Bayer frames give none (the mosaic is no
+// luminance).
+void collectShadingEdges(const ImageView& frame, const FrameMask& mask, int cls, const Rect& region,
+                         double minContrast, std::vector<EdgePoint>& out);
 
 // Centroid and area of the class pixels in `region` within `radius` of `centre`, keeping
 // only pixels for which `centre` is the nearest of `others` in the sense of

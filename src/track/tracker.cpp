@@ -69,6 +69,7 @@ struct Tracker::Impl {
     MotionParams motion;
     int64_t frameIndex = 0, lastFullScan = -1000000;
     bool reinitialise = true;
+    const ImageView* frame = nullptr;  // the frame being tracked (during update())
 
     int64_t maxWindowArea() const {
         return int64_t(config.maxWindowFraction * double(config.width) * double(config.height));
@@ -357,22 +358,65 @@ void Tracker::Impl::measureGroup(int j) {
     if (n > 1) {
         ownEdges[0].assign(edges.begin(), edges.end());
         std::vector<EdgePoint>& remaining = ownEdges[0];
-        for (size_t round = 0; round < n; ++round) {
-            int pick = -1;
-            for (size_t a = 0; a < n; ++a) {
-                if (done[a] || !targets[size_t(members[a])].outline.valid()) continue;
-                if (round > 0)
-                    match[a] = matchOutline(targets[size_t(members[a])].outline, remaining,
-                                            targets[size_t(members[a])].predicted, rangeOf(targets[size_t(members[a])]));
-                own[a] = match[a].support;
-                if (pick < 0 || own[a] > own[size_t(pick)]) pick = int(a);
+        // Rounds of: match the targets not found yet on `remaining`, the best supported
+        // (at least `minSupport`) is found and takes the edge pixels its outline explains.
+        std::array<uint8_t, Associator::kMaxClusterTargets> eligible;
+        eligible.fill(1);
+        auto explainAway = [&](double minSupport, bool rematchFirst) {
+            for (size_t round = 0; round < n; ++round) {
+                int pick = -1;
+                for (size_t a = 0; a < n; ++a) {
+                    if (done[a] || !eligible[a] || !targets[size_t(members[a])].outline.valid()) continue;
+                    if (round > 0 || rematchFirst)
+                        match[a] = matchOutline(targets[size_t(members[a])].outline, remaining,
+                                                targets[size_t(members[a])].predicted, rangeOf(targets[size_t(members[a])]));
+                    own[a] = match[a].support;
+                    if (pick < 0 || own[a] > own[size_t(pick)]) pick = int(a);
+                }
+                if (pick < 0 || own[size_t(pick)] < minSupport) break;
+                done[size_t(pick)] = 1;
+                const OutlineTemplate& o = targets[size_t(members[size_t(pick)])].outline;
+                const int dx = int(std::lround(match[size_t(pick)].centre.x - o.centre().x));
+                const int dy = int(std::lround(match[size_t(pick)].centre.y - o.centre().y));
+                std::erase_if(remaining, [&](const EdgePoint& e) { return o.distance(e.x, e.y, dx, dy) <= 1.5f; });
             }
-            if (pick < 0 || own[size_t(pick)] < config.minOwnSupport) break;
-            done[size_t(pick)] = 1;
-            const OutlineTemplate& o = targets[size_t(members[size_t(pick)])].outline;
-            const int dx = int(std::lround(match[size_t(pick)].centre.x - o.centre().x));
-            const int dy = int(std::lround(match[size_t(pick)].centre.y - o.centre().y));
-            std::erase_if(remaining, [&](const EdgePoint& e) { return o.distance(e.x, e.y, dx, dy) <= 1.5f; });
+        };
+        explainAway(config.minOwnSupport, false);
+        // Only a target smaller than one found (a hand on the face) is looked for on
+        // shading: targets of one size stacked are the cross / oppose rule's, and a box's
+        // faces shade differently inside its own outline.
+        bool hidden = false;
+        for (size_t a = 0; a < n; ++a) {
+            const TargetTrack& h = targets[size_t(members[a])];
+            eligible[a] = 0;
+            if (done[a] || !h.outline.valid()) continue;
+            for (size_t f = 0; f < n; ++f) {
+                const double rf = targets[size_t(members[f])].radius;
+                if (done[f] && h.radius < 0.8 * rf)
+                    eligible[a] = 1;
+            }
+            hidden |= eligible[a] != 0;
+        }
+        if (hidden && config.shadingEdges && frame) {
+            // Inside the others' silhouette (a hand over the face) a target has no edge in
+            // the class mask; its rim still shows as a step in shading. Those steps that
+            // the found targets' outlines explain (their own rims, shaded towards the
+            // edge) are theirs; the rest join the mask edges left, and the targets not
+            // found yet are matched again on both.
+            scratch.clear();
+            collectShadingEdges(*frame, mask, b.cls, b.bbox, config.shadingContrast, scratch);
+            std::erase_if(scratch, [&](const EdgePoint& e) {
+                for (size_t a = 0; a < n; ++a) {
+                    if (!done[a]) continue;
+                    const OutlineTemplate& o = targets[size_t(members[a])].outline;
+                    const int dx = int(std::lround(match[a].centre.x - o.centre().x));
+                    const int dy = int(std::lround(match[a].centre.y - o.centre().y));
+                    if (o.distance(e.x, e.y, dx, dy) <= 3.5f) return true;
+                }
+                return false;
+            });
+            remaining.insert(remaining.end(), scratch.begin(), scratch.end());
+            explainAway(config.minShadingSupport, true);
         }
         for (size_t a = 0; a < n; ++a)
             if (!done[a]) own[a] = 0;
@@ -562,7 +606,8 @@ void Tracker::Impl::reacquire(bool fullFrame) {
     }
 }
 
-void Tracker::Impl::update(const ImageView& frame) {
+void Tracker::Impl::update(const ImageView& image) {
+    frame = &image;
     ++stats.frames;
     if (reinitialise) {
         reinitialise = false;
@@ -572,7 +617,7 @@ void Tracker::Impl::update(const ImageView& frame) {
         }
         bool allParts = !targets.empty();
         for (TargetTrack& t : targets) allParts &= t.spec.part != BodyPart::kNone;
-        if (allParts) tpose(frame);
+        if (allParts) tpose(image);
         for (TargetTrack& t : targets)
             if (!t.initialised && t.spec.taught) {
                 resetTarget(t, *t.spec.taught, 0);
@@ -592,10 +637,10 @@ void Tracker::Impl::update(const ImageView& frame) {
         ++stats.fullFrameScans;
     }
     buildWindows(fullFrame);
-    segment(frame);
+    segment(image);
     if (!fullFrame && growWindowsForCutBlobs()) {
         buildWindows(false);
-        segment(frame, true);
+        segment(image, true);
     }
     measure();
     reacquire(fullFrame);
@@ -613,6 +658,7 @@ void Tracker::Impl::update(const ImageView& frame) {
         observations.push_back(o);
     }
     ++frameIndex;
+    frame = nullptr;
 }
 
 bool Tracker::Impl::tpose(const ImageView& frame) {

@@ -65,6 +65,14 @@ struct TrackerConfig {
     // Inside a merged blob a target counts as measured when at least this fraction of
     // its outline is matched by edge pixels no other target there explains.
     double minOwnSupport = 0.2;
+    // A target hidden inside the silhouette of others of its colour (a hand over the
+    // face) is looked for on the steps in shading inside the blob as well (off: the
+    // class mask's edges only): where the luminance gradient per pixel reaches
+    // `shadingContrast` of the blob's brightness; found from `minShadingSupport` of its
+    // outline.
+    bool shadingEdges = true;
+    double shadingContrast = 0.04;
+    double minShadingSupport = 0.3;
     // The three-centroid average (paper 1 §4) as the isolated target's value instead of
     // the blob's centroid. It leads a moving target by about pi r / 12 (docs/TRACKING.md).
     bool threeCentroid = false;

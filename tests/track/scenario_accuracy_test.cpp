@@ -35,10 +35,10 @@ constexpr Expect kScenarios[] = {
     {"hands_clap_cross", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
     {"gripper_distractors", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
     {"occluder_pass", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
-    {"tpose_hands_cross_face", 0.95, 1, kFloorReacquisition},
+    {"tpose_hands_cross_face", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
     {"three_merge", 0.87, 2, 5},
-    {"illumination_half", 0.89, 1, kFloorReacquisition},
-    {"hand_over_face", 0.94, kFloorSwaps, kFloorReacquisition},
+    {"illumination_half", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
+    {"hand_over_face", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
     {"feet_stepping", 0.40, 3, 65},
 };
 

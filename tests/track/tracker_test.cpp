@@ -83,6 +83,58 @@ TEST(MergeDetection, TargetNearingTheCameraIsMeasuredAloneWhileItGrows) {
     }
 }
 
+// Same-hue spheres, Lambert-shaded (light from the upper left), drawn back to front.
+void drawShadedSpheres(Image& image, const std::vector<Disc>& discs) {
+    const double lx = -0.4, ly = -0.5, lz = std::sqrt(1 - lx * lx - ly * ly);
+    for (int y = 0; y < image.height(); ++y) {
+        uint8_t* row = image.mutableRow(y);
+        for (int x = 0; x < image.width(); ++x) {
+            row[3 * x] = row[3 * x + 1] = row[3 * x + 2] = 110;
+            for (const Disc& d : discs) {
+                const double nx = (x - d.x) / d.r, ny = (y - d.y) / d.r, q = nx * nx + ny * ny;
+                if (q > 1) continue;
+                const double shade = 0.35 + 0.65 * std::max(0.0, nx * lx + ny * ly + std::sqrt(1 - q) * lz);
+                row[3 * x] = uint8_t(std::lround(220 * shade));
+                row[3 * x + 1] = uint8_t(std::lround(130 * shade));
+                row[3 * x + 2] = uint8_t(std::lround(90 * shade));
+            }
+        }
+    }
+}
+
+TEST(Shading, HandStoppingInsideTheFaceIsFoundByItsShadedRim) {
+    // A hand (r 8) in front of a face (r 20) of the same hue: it comes in fast, stops
+    // inside the face's silhouette and goes back. There the class mask is the face's
+    // disc alone; only the shading step along the hand's rim shows it. Without looking
+    // for it there the hand rides on its prediction, which does not stop.
+    for (bool rule : {true, false}) {
+        TrackerConfig c = discConfig(320, 240, 2);
+        c.segmenter.classes[0].model = HueWindow{4, 24, 100};
+        c.shadingEdges = rule;
+        Tracker tracker(c);
+        const Disc face{120, 100, 20};
+        auto hand = [](int f) {
+            const double u = 1 - f / 16.0;
+            return Disc{115 + 60 * u * u, 104, 8};
+        };
+        tracker.initialiseAt(0, {face.x, face.y});
+        tracker.initialiseAt(1, {hand(0).x, hand(0).y});
+        Image image(320, 240, PixelFormat::kRgb24);
+        double worst = 0;
+        for (int f = 0; f < 32; ++f) {
+            drawShadedSpheres(image, {face, hand(f)});
+            const auto obs = tracker.update(image.view());
+            worst = std::max(worst, std::hypot(obs[1].position.x - hand(f).x, obs[1].position.y - hand(f).y));
+            EXPECT_LT(std::hypot(obs[0].position.x - face.x, obs[0].position.y - face.y), 1.0) << f;
+        }
+        if (rule) {
+            EXPECT_LT(worst, 2.5);  // 1.9 measured, where it turns
+        } else {
+            EXPECT_GT(worst, 8.0);  // lost inside the face
+        }
+    }
+}
+
 TEST(Split, TwoTargetsTaughtInsideOneBlobAreSplitAtQuarterPoints) {
     // Two targets clicked on two touching discs that form one blob: without outlines yet
     // the paper's 1/4 - 3/4 split places them; the blob centroid would put both in the
