@@ -194,6 +194,14 @@ void StereoRenderer::render(int frame, Image& left, Image& right, FrameTruth* tr
     renderCamera(1, frame, &right, rightLabels, t);
 }
 
+void StereoRenderer::renderView(int camera, int frame, Image& image, FrameTruth* truth, Plane* labels) const {
+    if (camera < 0 || camera > 1) throw std::out_of_range("renderView: camera must be 0 (left) or 1 (right)");
+    if (image.width() != width() || image.height() != height() || image.format() != PixelFormat::kRgb24)
+        image = Image(width(), height(), PixelFormat::kRgb24);  // set-up, not per frame
+    FrameTruth local;
+    renderCamera(camera, frame, &image, labels, truth ? *truth : local);
+}
+
 namespace {
 
 // The work of rendering one camera's image of one frame, in passes over the pixels

@@ -65,6 +65,11 @@ public:
     void render(int frame, Image& left, Image& right, FrameTruth* truth = nullptr,
                 Plane* leftLabels = nullptr, Plane* rightLabels = nullptr) const;
 
+    // One camera's image (0 left, 1 right) of frame `frame`, identical to that camera's
+    // image from render(), at half the cost when only one camera is needed. `truth`
+    // gets the 3-D centres and this camera's entries; `labels` as render()'s.
+    void renderView(int camera, int frame, Image& image, FrameTruth* truth = nullptr, Plane* labels = nullptr) const;
+
     // Ground truth alone (still ray-casts the objects' bounds for visibility counts).
     FrameTruth truth(int frame) const;
 

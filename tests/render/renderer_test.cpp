@@ -70,6 +70,32 @@ TEST(StereoRenderer, FramesAreIndependentAndDeterministic) {
     EXPECT_FALSE(sameImage(l1, l3));
 }
 
+TEST(StereoRenderer, OneViewIsThatCamerasImageOfTheStereoPair) {
+    const Scenario s = makeScenario("three_merge", kSmall);
+    const StereoRenderer r(s);
+    Image left, right, view;
+    Plane leftLabels, rightLabels, labels;
+    FrameTruth both;
+    r.render(60, left, right, &both, &leftLabels, &rightLabels);
+    for (int cam : {0, 1}) {
+        FrameTruth one;
+        r.renderView(cam, 60, view, &one, &labels);
+        EXPECT_TRUE(sameImage(view, cam == 0 ? left : right)) << cam;
+        EXPECT_TRUE(samePlane(labels, cam == 0 ? leftLabels : rightLabels)) << cam;
+        ASSERT_EQ(one.objects.size(), both.objects.size());
+        for (size_t o = 0; o < both.objects.size(); ++o) {
+            const CameraTruth& a = one.objects[o].camera[size_t(cam)];
+            const CameraTruth& b = both.objects[o].camera[size_t(cam)];
+            EXPECT_EQ(a.u, b.u);
+            EXPECT_EQ(a.v, b.v);
+            EXPECT_EQ(a.visiblePx, b.visiblePx);
+            EXPECT_EQ(a.touches, b.touches);
+            EXPECT_EQ(one.objects[o].centre, both.objects[o].centre);
+        }
+    }
+    EXPECT_THROW(r.renderView(2, 0, view), std::out_of_range);
+}
+
 TEST(StereoRenderer, LabelCentroidOfAnUnoccludedSphereIsItsProjectedCentre) {
     const Scenario s = makeScenario("tpose_hands_cross_face");
     const StereoRenderer r(s);

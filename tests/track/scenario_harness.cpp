@@ -44,9 +44,9 @@ TrackerConfig taughtConfig(const render::StereoRenderer& renderer, int cam, cons
     const render::Scenario& scenario = renderer.scenario();
     const ScenarioTargets st = targetsOf(scenario);
     const auto& objects = scenario.scene.objects;
-    Image left, right;
+    Image image;
     render::FrameTruth truth;
-    renderer.render(0, left, right, &truth);
+    renderer.renderView(cam, 0, image, &truth);
     // Teach each class from a click on its most visible target in the first frame,
     // against the other classes' clicks.
     std::vector<std::pair<int, int>> clicks;
@@ -68,7 +68,7 @@ TrackerConfig taughtConfig(const render::StereoRenderer& renderer, int cam, cons
     teach.valMargin = 160;
     teach.hueMargin = 8;
     teach.satMargin = 40;
-    const std::vector<TeachResult> taught = teachFromClicks((cam == 0 ? left : right).view(), clicks, {}, teach);
+    const std::vector<TeachResult> taught = teachFromClicks(image.view(), clicks, {}, teach);
     TrackerConfig config = base;
     config.width = renderer.width();
     config.height = renderer.height();
@@ -111,21 +111,19 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
     const std::map<std::string, int>& classOf = targets.classOf;
     const auto& objects = scenario.scene.objects;
     run.targetNames = targets.names;
-    Image left, right;
+    Image image;
     render::FrameTruth truth;
-    renderer.render(0, left, right, &truth);
-    std::array<Image*, 2> images{&left, &right};
 
     for (int cam = 0; cam < options.cameras; ++cam) {
         std::vector<Point2> first;
         const TrackerConfig config = taughtConfig(renderer, cam, options.base, &first);
-        renderer.render(0, left, right, &truth);
+        renderer.renderView(cam, 0, image, &truth);
         Tracker tracker(config);
         NaiveTracker naive(config);
         CameraRun cr;
         // T-pose when every target is a body part and the first frame is one; else the
         // clicks (the first frame's projections).
-        cr.tposeInitialised = tracker.initialiseFromTPose(images[size_t(cam)]->view());
+        cr.tposeInitialised = tracker.initialiseFromTPose(image.view());
         for (size_t t = 0; t < objectOf.size(); ++t) {
             if (!cr.tposeInitialised) tracker.initialiseAt(int(t), first[t]);
             naive.initialiseAt(int(t), first[t]);
@@ -142,15 +140,16 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
         std::vector<std::vector<double>> offX(nt), offY(nt);
         double windowPixels = 0;
         const char* trace = std::getenv("TRACK_TRACE");
-        Plane labelsLeft, labelsRight;
+        Plane labels;
         std::vector<double> sx(objects.size()), sy(objects.size()), sn(objects.size());
         for (int f = 0; f < scenario.frameCount; ++f) {
-            renderer.render(f, left, right, &truth, &labelsLeft, &labelsRight);
+            // Only this camera's view: the other's would be rendered and thrown away.
+            renderer.renderView(cam, f, image, &truth, &labels);
             // Centroids of the ideal segmentation (what is visible of each object).
             std::fill(sx.begin(), sx.end(), 0.0);
             std::fill(sy.begin(), sy.end(), 0.0);
             std::fill(sn.begin(), sn.end(), 0.0);
-            const PlaneView lv = (cam == 0 ? labelsLeft : labelsRight).view();
+            const PlaneView lv = labels.view();
             for (int y = 0; y < lv.height; ++y) {
                 const uint8_t* row = lv.row(y);
                 for (int x = 0; x < lv.width; ++x)
@@ -177,7 +176,7 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
                 }
             }
             const uint64_t before = tracker.stats().windowPixels;
-            const auto obs = tracker.update(images[size_t(cam)]->view());
+            const auto obs = tracker.update(image.view());
             windowPixels += double(tracker.stats().windowPixels - before);
             for (const Observation& o : obs) cr.maxWindowArea = std::max(cr.maxWindowArea, o.window.area());
             if (trace)
@@ -192,7 +191,7 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
             truthFrames.push_back(tp);
             trackerFrames.emplace_back(obs.begin(), obs.end());
             if (options.naive) {
-                const auto n = naive.update(images[size_t(cam)]->view());
+                const auto n = naive.update(image.view());
                 naiveFrames.emplace_back(n.begin(), n.end());
             }
         }
