@@ -160,8 +160,9 @@ TEST(StereoAccuracy, DepthSweepWithinOnePercentOfDistance) {
 // daemon measures: only targets the tracker reports as measured and alone count.
 // A ball growing as it nears the camera is told from a merge by its shape (the tracker's
 // scaled-shape rule), so every half-metre bin from 0.5 m to 4 m holds measurements.
-// Still missing against whole-frame segmentation: the right camera's red ball entering
-// past the image border is reported merged until it recedes (docs/TRACKING.md).
+// Still missing against whole-frame segmentation (180 of 249 stereo measurements): the
+// right camera's red ball entering past the image border is reported merged for about
+// 25 frames after it is whole (docs/TRACKING.md, not done).
 TEST(StereoAccuracy, TrackedTargetsWithinOnePercentOfDistance) {
     track::TrackerConfig tc;
     tc.segmenter = ballClasses();
