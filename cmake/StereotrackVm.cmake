@@ -6,7 +6,7 @@ set(STEREOTRACK_VM_RUNNER ${PROJECT_SOURCE_DIR}/tests/vm/st-vm CACHE INTERNAL ""
 # st_add_vm_test(<name> [SOURCES ... [DEPS ...]] [COMMAND prog args...]
 #                [ARCH x86_64|arm64] [MODULES "mod param=value..." ...]
 #                [SETUP "busybox shell command" ...] [VM_ARGS ...] [LAUNCHER prog...]
-#                [LABELS ...] [TIMEOUT s] [ARGS ...])
+#                [LABELS ...] [TIMEOUT s] [ARGS ...] [CROSS])
 # With SOURCES: a GoogleTest executable <name> (like st_add_test) run inside the guest
 # with ARGS. With COMMAND instead: that command line is run inside the guest. The whole
 # executable runs in one boot: one guest per test binary, not per test case.
@@ -14,8 +14,11 @@ set(STEREOTRACK_VM_RUNNER ${PROJECT_SOURCE_DIR}/tests/vm/st-vm CACHE INTERNAL ""
 # Labelled "vm" (plus LABELS); exit 77 (skip) when qemu or the kernel is absent.
 # A SETUP string is one busybox sh command run before the chroot (use && to chain; a
 # ';' would split the CMake list).
+# CROSS: register the test in a cross build too (where it is normally left out), for a
+# test of the target's own binaries in the guest of that architecture (ARCH arm64 in the
+# aarch64 build): the executable is built for the target like the unit tests.
 function(st_add_vm_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT;ARCH"
+  cmake_parse_arguments(ARG "CROSS" "TIMEOUT;ARCH"
                         "SOURCES;DEPS;LABELS;ARGS;MODULES;SETUP;VM_ARGS;COMMAND;LAUNCHER" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 180)  # seconds on a quiet machine; emulation on a loaded one is slow
@@ -26,7 +29,7 @@ function(st_add_vm_test name)
   # COMMAND ${<name>_AARCH64} ARCH arm64.
   # The executable is still declared (not built by default, linking the dependencies
   # that exist) so that callers may set properties on it.
-  if(CMAKE_CROSSCOMPILING)
+  if(CMAKE_CROSSCOMPILING AND NOT ARG_CROSS)
     if(ARG_SOURCES)
       add_executable(${name} EXCLUDE_FROM_ALL ${ARG_SOURCES})
       foreach(dep IN LISTS ARG_DEPS)

@@ -43,3 +43,24 @@ if(COMMAND st_add_vm_test AND NOT CMAKE_CROSSCOMPILING)
     SETUP "ip link add dev vcan0 type vcan && ip link set vcan0 up"
     TIMEOUT 180)
 endif()
+
+# Board in the loop: the aarch64 stereotrackd of the cross build on the emulated
+# Cortex-A72 board (Debian's arm64 kernel) with two vivid cameras, each looping the
+# rendered frames this test queues on its HDMI output into its HDMI capture, and vcan0;
+# the poses on the bus are checked against the renderer's ground truth. Run by the
+# cross-aarch64 CI stage (scripts/ci.d/40-cross-aarch64.sh, label vm).
+if(COMMAND st_add_vm_test AND CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64"
+   AND TARGET st::capture_v4l2 AND TARGET st::link AND TARGET st::render AND TARGET st::replay)
+  # vivid: two instances, each one HDMI input and one HDMI output (node_types 0x101:
+  # video capture + video output; input_types 3: HDMI; output_types bit 0: HDMI)
+  st_add_vm_test(board_loop_vm_test SOURCES board_loop_test.cpp DEPS st::app st::protocol
+    ARCH arm64 CROSS
+    MODULES "vivid n_devs=2 node_types=0x101,0x101 num_inputs=1,1 input_types=0x3,0x3 num_outputs=1,1 output_types=0x1,0x1"
+            vcan can_raw
+    SETUP "ip link add dev vcan0 type vcan && ip link set vcan0 up"
+    # two vCPUs: rendering the sequence in the guest (two threads) takes half as long
+    VM_ARGS --smp 2
+    TIMEOUT 90)
+  target_compile_definitions(board_loop_vm_test PRIVATE STEREOTRACKD_PATH="$<TARGET_FILE:stereotrackd>")
+  add_dependencies(board_loop_vm_test stereotrackd)
+endif()

@@ -30,6 +30,7 @@
 #include <sys/socket.h>
 
 #include "app/test_pattern_source.h"
+#include "can_reader.h"
 #include "core/clock.h"
 #include "daemon_process.h"
 #include "link/protocol/stereotrack_protocol.h"
@@ -50,36 +51,14 @@ int64_t field(const std::string& json, const std::string& key) {
 // Listens on vcan0 as the controller would and checks every TargetPosition against the
 // test pattern's disc positions for its frame (FrameInfo carries the full sequence).
 struct CanListener {
-    int fd = -1;
-    uint64_t frames = 0, positions = 0, accurate = 0, frameInfos = 0, undecodable = 0;
+    test::CanReader bus;
+    uint64_t positions = 0, accurate = 0, frameInfos = 0;
     double worstMm = 0;
-    explicit CanListener(const char* iface) {
-        fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK, CAN_RAW);
-        if (fd < 0) return;
-        const int big = 8 << 20;
-        setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &big, sizeof big);
-        sockaddr_can a{};
-        a.can_family = AF_CAN;
-        a.can_ifindex = int(if_nametoindex(iface));
-        if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-            close(fd);
-            fd = -1;
-        }
-    }
-    ~CanListener() {
-        if (fd >= 0) close(fd);
-    }
+    explicit CanListener(const char* iface) : bus(iface) {}
     void drain() {
-        can_frame f{};
-        while (::read(fd, &f, sizeof f) == ssize_t(sizeof f)) {
-            ++frames;
-            proto::CanFrame c{f.can_id & CAN_SFF_MASK, f.len, false, {}};
-            std::memcpy(c.data, f.data, f.len);
-            proto::Message m{};
-            if (proto::decodeCanFrame(proto::kDefaultBaseId, proto::Receiver::kController, c, m) != proto::DecodeStatus::kOk) {
-                ++undecodable;
-                continue;
-            }
+        proto::Message m{};
+        int64_t receivedNs;
+        while (bus.next(m, receivedNs, 0)) {
             if (m.type == proto::MessageType::kFrameInfo) {
                 sequence_ = m.frameInfo.sequence;
                 ++frameInfos;
@@ -177,7 +156,7 @@ TEST(MemorySoak, ResidentSetWithinBudgetAndFlat) {
 
     CanListener can(haveCan ? "vcan0" : "");
     if (haveCan) {
-        ASSERT_GE(can.fd, 0) << strerror(errno);
+        ASSERT_TRUE(can.bus.ok()) << strerror(errno);
     }
     test::ChildProcess daemon({STEREOTRACKD_PATH, "--config", (dir / "soak.toml").string()}, {},
                               (dir / "daemon.err").string());
@@ -247,10 +226,10 @@ TEST(MemorySoak, ResidentSetWithinBudgetAndFlat) {
     if (haveCan) {
         printf("CAN: %llu frames read from vcan0, %llu FrameInfo, %llu positions, %llu within 10 mm of the truth "
                "(worst %.1f mm), %llu undecodable\n",
-               (unsigned long long)can.frames, (unsigned long long)can.frameInfos, (unsigned long long)can.positions,
-               (unsigned long long)can.accurate, can.worstMm, (unsigned long long)can.undecodable);
+               (unsigned long long)can.bus.frames, (unsigned long long)can.frameInfos, (unsigned long long)can.positions,
+               (unsigned long long)can.accurate, can.worstMm, (unsigned long long)can.bus.undecodable);
         EXPECT_GT(can.frameInfos, 10u);
-        EXPECT_EQ(can.undecodable, 0u);
+        EXPECT_EQ(can.bus.undecodable, 0u);
         // the eight discs cross each other now and then; the rest must be right
         EXPECT_GE(double(can.accurate), 0.9 * double(can.positions));
         EXPECT_GT(can.positions, 8 * can.frameInfos / 2);
