@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <fcntl.h>
@@ -48,12 +49,36 @@ int64_t field(const std::string& json, const std::string& key) {
     return at == std::string::npos ? -1 : std::stoll(json.substr(at + key.size() + 3));
 }
 
+// Whether disc i at frame n is cut in either image of the test pattern's rig (640x480,
+// the pattern's focal length): overlapped by another disc (within 2 px; the pattern draws
+// them in order, so one of the two is hidden in part) or by the image's border. Such a
+// disc's blob is partial and its centroid, hence its depth, is wrong by design.
+bool discCut(int i, int64_t n, int discs) {
+    const double fx = 640 * TestPatternSource::kFocalFactor, cx = 320, cy = 240;
+    for (const double shift : {0.0, TestPatternSource::kBaselineM}) {
+        auto image = [&](int k) {
+            std::array<double, 3> p = TestPatternSource::discPosition(k, n);
+            p[0] -= shift;
+            return std::array<double, 3>{fx * p[0] / p[2] + cx, fx * p[1] / p[2] + cy, fx * 0.02 / p[2]};
+        };
+        const auto a = image(i);
+        if (a[0] - a[2] < 2 || a[1] - a[2] < 2 || a[0] + a[2] > 638 || a[1] + a[2] > 478) return true;
+        for (int k = 0; k < discs; ++k) {
+            if (k == i) continue;
+            const auto b = image(k);
+            if (std::hypot(a[0] - b[0], a[1] - b[1]) < a[2] + b[2] + 2) return true;
+        }
+    }
+    return false;
+}
+
 // Listens on vcan0 as the controller would and checks every TargetPosition against the
 // test pattern's disc positions for its frame (FrameInfo carries the full sequence).
 struct CanListener {
     test::CanReader bus;
     uint64_t positions = 0, accurate = 0, frameInfos = 0;
-    double worstMm = 0;
+    uint64_t clear = 0, clearAccurate = 0;  // measured alone, whole in both images
+    double worstMm = 0, worstClearMm = 0;
     explicit CanListener(const char* iface) : bus(iface) {}
     void drain() {
         proto::Message m{};
@@ -72,12 +97,31 @@ struct CanListener {
                 const double mm = 1000 * std::sqrt(dx * dx + dy * dy + dz * dz);
                 worstMm = std::max(worstMm, mm);
                 if (mm < 10) ++accurate;
+                // judged when its status (sent next) says whether it was measured
+                Pending& p = pending_[m.targetPosition.targetId & 31];
+                p = {true, m.targetPosition.seq, mm, discCut(m.targetPosition.targetId, int64_t(sequence_), 8)};
+            } else if (m.type == proto::MessageType::kTargetStatus) {
+                Pending& p = pending_[m.targetStatus.targetId & 31];
+                if (!p.valid || p.seq != m.targetStatus.seq) continue;
+                p.valid = false;
+                // measured in both images, alone, and whole there
+                if (m.targetStatus.state != proto::TargetState::kTracked || p.cut) continue;
+                ++clear;
+                clearAccurate += p.mm < 10;
+                worstClearMm = std::max(worstClearMm, p.mm);
             }
         }
     }
 
 private:
+    struct Pending {
+        bool valid = false;
+        uint8_t seq = 0;
+        double mm = 0;
+        bool cut = false;
+    };
     uint32_t sequence_ = 0;
+    std::array<Pending, 32> pending_{};
 };
 
 std::string testPatternConfig() {
@@ -225,13 +269,18 @@ TEST(MemorySoak, ResidentSetWithinBudgetAndFlat) {
     EXPECT_EQ(field(last, "unpaired"), 0);
     if (haveCan) {
         printf("CAN: %llu frames read from vcan0, %llu FrameInfo, %llu positions, %llu within 10 mm of the truth "
-               "(worst %.1f mm), %llu undecodable\n",
+               "(worst %.1f mm), %llu undecodable; measured alone and whole in both images %llu of %llu (worst %.1f mm)\n",
                (unsigned long long)can.bus.frames, (unsigned long long)can.frameInfos, (unsigned long long)can.positions,
-               (unsigned long long)can.accurate, can.worstMm, (unsigned long long)can.bus.undecodable);
+               (unsigned long long)can.accurate, can.worstMm, (unsigned long long)can.bus.undecodable,
+               (unsigned long long)can.clearAccurate, (unsigned long long)can.clear, can.worstClearMm);
         EXPECT_GT(can.frameInfos, 10u);
         EXPECT_EQ(can.bus.undecodable, 0u);
-        // the eight discs cross each other now and then; the rest must be right
-        EXPECT_GE(double(can.accurate), 0.9 * double(can.positions));
+        // The eight discs cross each other now and then: a disc cut by another or by the
+        // border has a partial blob, and one predicted through a crossing an extrapolated
+        // position. Every disc measured alone and whole must be right; the rest may be
+        // off but must not dominate.
+        EXPECT_GE(double(can.clearAccurate), 0.98 * double(can.clear));
+        EXPECT_GE(double(can.accurate), 0.8 * double(can.positions));
         EXPECT_GT(can.positions, 8 * can.frameInfos / 2);
     }
     fs::remove_all(dir);
