@@ -567,13 +567,12 @@ int cmdTeach(const Args& a) {
     st::ImageFileInfo info;
     std::string error;
     st::Image image;
-    if (decoder->probe(path, info, error) == 0) {
+    int rc = decoder->probe(path, info, error);
+    if (rc == 0) {
         image = st::Image(info.width, info.height, info.format);
-        if (decoder->decode(path, info, image, error) != 0) info.width = 0;
-    } else {
-        info.width = 0;
+        rc = decoder->decode(path, info, image, error);
     }
-    if (info.width == 0) {
+    if (rc != 0) {
         fprintf(stderr, "stereotrack teach: %s\n", error.c_str());
         return 1;
     }

@@ -9,44 +9,42 @@
 namespace st {
 
 std::vector<TaughtTarget> teachTargets(const ImageView& image, std::span<const TeachClick> clicks) {
-    std::vector<std::pair<int, int>> points;
-    for (const TeachClick& c : clicks) {
+    for (const TeachClick& c : clicks)
         if (c.x < 0 || c.y < 0 || c.x >= image.width || c.y >= image.height)
             throw std::invalid_argument(c.name + ": click (" + std::to_string(c.x) + ", " + std::to_string(c.y) +
                                         ") is outside the " + std::to_string(image.width) + "x" +
                                         std::to_string(image.height) + " image");
-        points.emplace_back(c.x, c.y);
-    }
+    // As teachFromClicks does it, with each click's samples kept: the configuration's
+    // RGB tolerance is chosen from them.
     const TeachOptions options;
-    const std::vector<TeachResult> taught = teachFromClicks(image, points, {}, options);
     std::vector<std::vector<Rgb>> samples;
-    for (auto [x, y] : points) samples.push_back(samplesAround(image, x, y, clickRadius(image, x, y, options)));
+    for (const TeachClick& c : clicks)
+        samples.push_back(samplesAround(image, c.x, c.y, clickRadius(image, c.x, c.y, options)));
 
     std::vector<TaughtTarget> out;
-    SegmenterConfig sc;
-    sc.maxWidth = image.width;
-    sc.maxHeight = image.height;
     for (size_t i = 0; i < clicks.size(); ++i) {
         std::vector<Rgb> background;
         for (size_t j = 0; j < clicks.size(); ++j)
             if (j != i) background.insert(background.end(), samples[j].begin(), samples[j].end());
         TaughtTarget t;
         t.click = clicks[i];
-        t.taught = taught[i];
-        t.colour = colourTeachOf(taught[i], samples[i], background);
+        t.taught = teachFromSamples(samples[i], background, options);
+        t.colour = colourTeachOf(t.taught, samples[i], background);
         out.push_back(t);
     }
+    SegmenterConfig sc;
+    sc.maxWidth = image.width;
+    sc.maxHeight = image.height;
     // One segmenter per colour (a configuration may hold more classes than one
     // classifier pass); the blob at the click is the largest of its class under it.
     for (TaughtTarget& t : out) {
-        sc.classes = {ColourClass{colourModelOf(t.colour), BlobFilter{12, false}}};
+        // the daemon's default minimum area (the printed tables set none)
+        sc.classes = {ColourClass{colourModelOf(t.colour), BlobFilter{TargetConfig{}.minArea, false}}};
         Segmenter segmenter(sc);
         BlobList blobs(4096);
         if (segmenter.process(image, Rect{}, blobs) != 0) continue;
         for (const Blob& b : blobs.blobs()) {
-            const bool atClick = t.click.x >= b.bbox.x && t.click.x < b.bbox.right() && t.click.y >= b.bbox.y &&
-                                 t.click.y < b.bbox.bottom();
-            if (atClick && (!t.found || b.area > t.blob.area)) {
+            if (b.bbox.contains(t.click.x, t.click.y) && (!t.found || b.area > t.blob.area)) {
                 t.blob = b;
                 t.found = true;
             }
