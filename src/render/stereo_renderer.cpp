@@ -228,6 +228,14 @@ public:
           H_(in.table.camera().height) {
         t0_ = in.scenario.frameTime(frame);
         i0_ = intensity(t0_);
+        // Targets and distractors of one class look alike; props only hide.
+        auto coloured = [this](int i) { return objects_[i].role != Role::kProp; };
+        for (int i = 0; i < n_; ++i) {
+            sameClass_[i] = 1u << i;
+            if (!coloured(i)) continue;
+            for (int j = 0; j < n_; ++j)
+                if (coloured(j) && objects_[j].colourClass == objects_[i].colourClass) sameClass_[i] |= 1u << j;
+        }
         placeObjects();
     }
 
@@ -272,22 +280,35 @@ private:
         const double s = light_.ambient + light_.diffuse * std::max(0.0, normal.dot(light_.towardsLight));
         for (int c = 0; c < 3; ++c) rad[c] += objects_[object].albedo[c] * s * gain;
     }
-    // Nearest object along the ray through pixel position (u, v) among `candidates`.
+    // Nearest object along the ray through pixel position (u, v) among `candidates`;
+    // `ownMask` gets the objects in front of everything outside their colour class.
     int nearest(const PlacedShape* shapes, uint32_t candidates, double u, double v,
-                Eigen::Vector3d& normal, uint32_t* hitMask = nullptr) const {
+                Eigen::Vector3d& normal, uint32_t* hitMask = nullptr, uint32_t* ownMask = nullptr) const {
         double rx, ry;
         if (!in_.table.ray(u, v, rx, ry)) return -1;
         const Eigen::Vector3d d = in_.cameraToLeft * Eigen::Vector3d(rx, ry, 1);
         int best = -1;
         double bestS = 1e300;
+        std::array<double, 32> depth;
+        uint32_t hits = 0;
         for (uint32_t m = candidates; m; m &= m - 1) {
             const int i = std::countr_zero(m);
             Eigen::Vector3d nrm;
             const double s = intersect(shapes[i], in_.centreInLeft, d, &nrm);
             if (s <= 0) continue;
-            if (hitMask) *hitMask |= 1u << i;
+            hits |= 1u << i;
+            depth[size_t(i)] = s;
             if (s < bestS) bestS = s, best = i, normal = nrm;
         }
+        if (hitMask) *hitMask |= hits;
+        if (ownMask)
+            for (uint32_t m = hits; m; m &= m - 1) {
+                const int i = std::countr_zero(m);
+                bool front = true;
+                for (uint32_t o = hits & ~sameClass_[i]; o && front; o &= o - 1)
+                    front = depth[size_t(i)] < depth[size_t(std::countr_zero(o))];
+                if (front) *ownMask |= 1u << i;
+            }
         return best;
     }
     void placeObjects();
@@ -311,6 +332,9 @@ private:
     std::unique_ptr<float[]> centreRadiance_;  // 255-scaled colour of the centre ray
     std::vector<int> silhouette_, visible_;
     std::vector<uint32_t> overlaps_, touches_;
+    std::array<uint32_t, 32> sameClass_{};  // per object: targets and distractors of its colour class, itself included
+    std::vector<int> ownPx_;
+    std::vector<double> ownSumX_, ownSumY_;
 };
 
 void CameraFrame::placeObjects() {
@@ -372,14 +396,23 @@ void CameraFrame::castCentres(uint8_t* labels, int labelStride, bool colour) {
     visible_.assign(n_, 0);
     overlaps_.assign(n_, 0);
     touches_.assign(n_, 0);
+    ownPx_.assign(n_, 0);
+    ownSumX_.assign(n_, 0.0);
+    ownSumY_.assign(n_, 0.0);
     if (colour && uw_ > 0) centreRadiance_.reset(new float[size_t(uw_) * (uy1_ - uy0_ + 1) * 3]);
     for (int y = 0; y < H_; ++y) {
         for (int k = rowFirst_[y]; k < rowFirst_[y + 1]; ++k) {
             for (int x = spans_[k].first; x <= spans_[k].second; ++x) {
-                uint32_t hit = 0;
+                uint32_t hit = 0, own = 0;
                 Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // set by nearest() on a hit; armhf GCC cannot see that
-                const int best = nearest(mid_.data(), candidatesAt(x, y), x, y, normal, &hit);
+                const int best = nearest(mid_.data(), candidatesAt(x, y), x, y, normal, &hit, &own);
                 for (uint32_t m = hit; m; m &= m - 1) ++silhouette_[std::countr_zero(m)];
+                for (uint32_t m = own; m; m &= m - 1) {
+                    const int i = std::countr_zero(m);
+                    ++ownPx_[i];
+                    ownSumX_[i] += x;
+                    ownSumY_[i] += y;
+                }
                 if (std::popcount(hit) > 1)
                     for (uint32_t m = hit; m; m &= m - 1) overlaps_[std::countr_zero(m)] |= hit;
                 if (best < 0) continue;
@@ -536,6 +569,8 @@ void CameraFrame::writeTruth(int cam, FrameTruth& truth) const {
         ct.visiblePx = visible_[i];
         ct.overlaps = overlaps_[i] & ~(1u << i);
         ct.touches = touches_[i];
+        ct.ownPx = ownPx_[i];
+        if (ct.ownPx) ct.ownU = ownSumX_[i] / ct.ownPx, ct.ownV = ownSumY_[i] / ct.ownPx;
     }
 }
 

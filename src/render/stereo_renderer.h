@@ -20,6 +20,12 @@ struct CameraTruth {
     int visiblePx = 0;        // of those, pixels where it is the nearest surface
     uint32_t overlaps = 0;    // bit j: silhouettes of this object and object j share a pixel
     uint32_t touches = 0;     // bit j: visible regions overlap or are 4-adjacent
+    // The object's own region: pixels where it is nearer than everything except the
+    // other targets and distractors of its colour class (props and other colours still
+    // hide it), i.e. what a perfect segmentation of this object alone would see; its
+    // centroid is what a centroid tracker should report while it overlaps a look-alike.
+    int ownPx = 0;
+    double ownU = 0, ownV = 0;  // centroid of the own region (meaningful when ownPx > 0)
     double visibleFraction() const { return silhouettePx ? double(visiblePx) / silhouettePx : 0; }
     bool fullyOccluded() const { return visiblePx == 0; }
 };

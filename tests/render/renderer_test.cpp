@@ -219,6 +219,62 @@ TEST(StereoRenderer, OcclusionIsInTheGroundTruth) {
     EXPECT_TRUE(sawBack);
 }
 
+// A far ball, a nearer ball of its colour class over its right side and a board (a
+// prop) over its bottom; `withTwin` false leaves the nearer ball out.
+Scenario ownRegionScene(bool withTwin) {
+    Scenario s;
+    s.name = "own";
+    s.rig = defaultRig(320, 240);
+    s.frameCount = 1;
+    auto object = [](const char* name, Role role, const char* cls, Shape shape, Eigen::Vector3d at) {
+        SceneObject o;
+        o.name = name;
+        o.role = role;
+        o.colourClass = cls;
+        o.shape = shape;
+        o.motion = [at](double) { return Pose{at}; };
+        return o;
+    };
+    Shape ball, twin, board;
+    ball.radius = 0.10;
+    twin.radius = 0.07;
+    board.kind = ShapeKind::kBox;
+    board.halfSize = {0.3, 0.04, 0.01};
+    s.scene.objects.push_back(object("ball", Role::kTarget, "skin", ball, {0, 0, 2.2}));
+    s.scene.objects.push_back(object("board", Role::kProp, "grey", board, {0, 0.09, 1.8}));
+    if (withTwin) s.scene.objects.push_back(object("twin", Role::kTarget, "skin", twin, {0.08, 0, 2.0}));
+    return s;
+}
+
+TEST(StereoRenderer, OwnRegionIsWhatIsVisibleWithoutTheLookAlikes) {
+    // The own region of an object is hidden by props and other colours, not by its own
+    // class: exactly its visible region in the scene without the others of its class.
+    const StereoRenderer with(ownRegionScene(true)), without(ownRegionScene(false));
+    Image image;
+    Plane labels;
+    FrameTruth a, b;
+    for (int cam = 0; cam < 2; ++cam) {
+        with.renderView(cam, 0, image, &a);
+        without.renderView(cam, 0, image, &b, &labels);
+        const CameraTruth& ball = a.objects[0].camera[cam];
+        const CameraTruth& alone = b.objects[0].camera[cam];
+        ASSERT_LT(ball.visiblePx, alone.visiblePx) << "the twin hides part of the ball";
+        ASSERT_LT(alone.visiblePx, alone.silhouettePx) << "the board hides part of the ball";
+        EXPECT_EQ(ball.ownPx, alone.visiblePx);
+        double sx = 0, sy = 0;
+        for (int y = 0; y < labels.height(); ++y)
+            for (int x = 0; x < labels.width(); ++x)
+                if (labels.view().at(x, y) == 1) sx += x, sy += y;
+        EXPECT_NEAR(ball.ownU, sx / alone.visiblePx, 1e-9);
+        EXPECT_NEAR(ball.ownV, sy / alone.visiblePx, 1e-9);
+        // The board hides the bottom: the own centroid is above the centre's projection.
+        EXPECT_LT(ball.ownV, ball.v - 1.0);
+        // The twin in front is hidden by nothing: its own region is its silhouette.
+        const CameraTruth& twin = a.objects[2].camera[cam];
+        EXPECT_EQ(twin.ownPx, twin.visiblePx);
+    }
+}
+
 TEST(StereoRenderer, RejectsMismatchedCameras) {
     Scenario s = makeScenario("three_merge", kSmall);
     s.rig.right.width = 100;

@@ -138,41 +138,32 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
         std::vector<std::vector<TruthPoint>> truthFrames;
         std::vector<std::vector<Observation>> trackerFrames, naiveFrames;
         std::vector<std::vector<double>> offX(nt), offY(nt);
+        std::vector<bool> perFrameTruth(nt, false);
         double windowPixels = 0;
         const char* trace = std::getenv("TRACK_TRACE");
-        Plane labels;
-        std::vector<double> sx(objects.size()), sy(objects.size()), sn(objects.size());
         for (int f = 0; f < scenario.frameCount; ++f) {
             // Only this camera's view: the other's would be rendered and thrown away.
-            renderer.renderView(cam, f, image, &truth, &labels);
-            // Centroids of the ideal segmentation (what is visible of each object).
-            std::fill(sx.begin(), sx.end(), 0.0);
-            std::fill(sy.begin(), sy.end(), 0.0);
-            std::fill(sn.begin(), sn.end(), 0.0);
-            const PlaneView lv = labels.view();
-            for (int y = 0; y < lv.height; ++y) {
-                const uint8_t* row = lv.row(y);
-                for (int x = 0; x < lv.width; ++x)
-                    if (row[x]) {
-                        sx[size_t(row[x] - 1)] += x;
-                        sy[size_t(row[x] - 1)] += y;
-                        sn[size_t(row[x] - 1)] += 1;
-                    }
-            }
+            renderer.renderView(cam, f, image, &truth);
             std::vector<TruthPoint> tp(nt);
             for (size_t t = 0; t < nt; ++t) {
                 const size_t o = size_t(objectOf[t]);
                 const auto& ct = truth.objects[o].camera[size_t(cam)];
-                tp[t].position = {ct.u, ct.v};
+                // A sphere's centre is seen from any part of its outline (the tracker
+                // completes cut discs), so its truth is the centre's projection (plus the
+                // median offset below, < 0.2 px). A box's centre is not: the face it shows
+                // and the leg over it move its visible centroid by several pixels as it
+                // steps, so its truth is the centroid of its own region (hidden by props
+                // and other colours, not by its own class's other targets), the point a
+                // centroid tracker can report when the box overlaps a same-coloured one.
+                const bool box = objects[o].shape.kind == render::ShapeKind::kBox;
+                tp[t].position = box && ct.ownPx > 0 ? Point2{ct.ownU, ct.ownV} : Point2{ct.u, ct.v};
+                perFrameTruth[t] = box;
                 tp[t].radius = std::sqrt(ct.silhouettePx / M_PI);
                 tp[t].evaluated = ct.inImage && ct.visiblePx > 0;
                 tp[t].group = classOf.at(objects[o].colourClass);
-                // Alone and mostly visible: how far the visible region's centroid sits
-                // from the centre's projection (a box shows its top face, a leg hides
-                // part of a shoe). Not a tracking error; removed per target below.
-                if (ct.inImage && (ct.touches & sameClass[t]) == 0 && ct.visibleFraction() > 0.5 && sn[o] > 0) {
-                    offX[t].push_back(sx[o] / sn[o] - ct.u);
-                    offY[t].push_back(sy[o] / sn[o] - ct.v);
+                if (ct.inImage && (ct.touches & sameClass[t]) == 0 && ct.visibleFraction() > 0.5 && ct.ownPx > 0) {
+                    offX[t].push_back(ct.ownU - ct.u);
+                    offY[t].push_back(ct.ownV - ct.v);
                 }
             }
             const uint64_t before = tracker.stats().windowPixels;
@@ -204,10 +195,11 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
         for (size_t t = 0; t < nt; ++t) cr.offset[t] = {median(offX[t]), median(offY[t])};
         MetricsAccumulator mt{int(nt)}, mn{int(nt)};
         for (size_t f = 0; f < truthFrames.size(); ++f) {
-            for (size_t t = 0; t < nt; ++t) {
-                truthFrames[f][t].position.x += cr.offset[t].x;
-                truthFrames[f][t].position.y += cr.offset[t].y;
-            }
+            for (size_t t = 0; t < nt; ++t)
+                if (!perFrameTruth[t]) {
+                    truthFrames[f][t].position.x += cr.offset[t].x;
+                    truthFrames[f][t].position.y += cr.offset[t].y;
+                }
             mt.add(truthFrames[f], trackerFrames[f]);
             if (options.naive) mn.add(truthFrames[f], naiveFrames[f]);
         }

@@ -26,8 +26,8 @@ struct CameraRun {
     int64_t maxWindowArea = 0;       // largest per-target search window
     double meanWindowPixels = 0;     // segmented pixels per frame
     bool tposeInitialised = false;
-    // Per target: median offset of its visible region's centroid from its centre's
-    // projection while alone (added to the truth before scoring).
+    // Per target, for the report: median offset of its own region's centroid (the truth
+    // scored against) from its centre's projection while alone.
     std::vector<Point2> offset;
 };
 
