@@ -116,7 +116,7 @@ Scenario scenarioFeetStepping(const ScenarioOptions&) {
     s.traits.maxMergedTargets = 2;
     s.frameCount = 200;
     Body b;
-    b.depth = 2.4;
+    b.depth = 3.0;
     BodyMotion m = tPose(b);
     const V l = b.foot(-1), r = b.foot(+1), up(0, -0.12, 0);
     m.leftFoot = stopAndGo({{0.5, l}, {0.9, l + up}, {1.3, l}, {2.1, l}, {2.5, l + up}, {2.9, l},

@@ -480,8 +480,13 @@ void Tracker::Impl::measureGroup(int j) {
             // Hidden behind / inside the others: with the one it is stacked on, else
             // carried by the prediction, kept inside the blob.
             Point2 p = stackedOn[a] >= 0 && config.crossOppose ? match[size_t(stackedOn[a])].centre : t.predicted;
-            p.x = std::clamp(p.x, double(b.bbox.x), double(b.bbox.right() - 1));
-            p.y = std::clamp(p.y, double(b.bbox.y), double(b.bbox.bottom() - 1));
+            // Predicted well outside the blob: hidden by something else next to it, not
+            // inside it: the prediction stands.
+            if (stackedOn[a] >= 0 || config.besideBlobRadii < 0 ||
+                distanceToBox(p, b.bbox) <= config.besideBlobRadii * t.radius) {
+                p.x = std::clamp(p.x, double(b.bbox.x), double(b.bbox.right() - 1));
+                p.y = std::clamp(p.y, double(b.bbox.y), double(b.bbox.bottom() - 1));
+            }
             t.pos = p;
             t.history.push(t.pos);
             t.state = TargetState::kPredicted;

@@ -79,6 +79,12 @@ struct TrackerConfig {
     // Identities after targets stacked at one coordinate come apart: by the cross /
     // oppose rule of eq. 3 (off: by their predicted positions alone; tests only).
     bool crossOppose = true;
+    // A target with no edges of its own in a blob is hidden. Predicted farther than
+    // `besideBlobRadii` of its radii outside that blob's box, it is hidden by something
+    // else next to it (a leg over a standing foot, the other foot beside it) and keeps
+    // its prediction; nearer, it is inside the blob (behind the others) and is kept in
+    // the box (a negative value: always kept in the box; tests only).
+    double besideBlobRadii = 1.5;
 };
 
 // One target in one frame.

@@ -39,7 +39,7 @@ constexpr Expect kScenarios[] = {
     {"three_merge", 0.87, 2, 5},
     {"illumination_half", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
     {"hand_over_face", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
-    {"feet_stepping", 0.40, 3, 65},
+    {"feet_stepping", 0.80, kFloorSwaps, 5},
 };
 
 TEST(ScenarioAccuracy, TrackerAgainstNaiveBaseline) {

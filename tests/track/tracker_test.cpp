@@ -209,6 +209,45 @@ TEST(CrossOrOppose, WithoutTheRuleOneOfTheEncountersSwaps) {
     EXPECT_GT(swaps, 0);
 }
 
+TEST(Hidden, TargetHiddenBesideAnotherKeepsItsPlace) {
+    // A standing target (r 12) is hidden by a background-coloured prop (a leg over a
+    // foot) while a same-coloured one comes to stand just below it (the other foot).
+    // The hidden one has no edges in the other's blob and keeps its prediction; were
+    // it kept inside the nearest blob's box, it would be dragged onto the other target
+    // (40 px off) and stay there when it reappears.
+    for (bool rule : {true, false}) {
+        TrackerConfig c = discConfig(320, 240, 2);
+        if (!rule) c.besideBlobRadii = -1;
+        Tracker tracker(c);
+        const Disc still{100, 100, 12};
+        auto other = [](int f) { return Disc{100, std::max(160.0 - 2 * f, 140.0), 12}; };
+        tracker.initialiseAt(0, {still.x, still.y});
+        tracker.initialiseAt(1, {other(0).x, other(0).y});
+        Image image(320, 240, PixelFormat::kRgb24);
+        double worstHidden = 0, worstAfter = 0;
+        for (int f = 0; f < 40; ++f) {
+            drawDiscs(image, {still, other(f)});
+            const bool hidden = f >= 12 && f < 30;
+            if (hidden)  // the prop, background grey like the frame around the discs
+                for (int y = 84; y <= 116; ++y)
+                    for (int x = 84; x <= 116; ++x)
+                        for (int ch = 0; ch < 3; ++ch) image.mutableRow(y)[3 * x + ch] = 110;
+            const auto obs = tracker.update(image.view());
+            const double e = std::hypot(obs[0].position.x - still.x, obs[0].position.y - still.y);
+            if (hidden) worstHidden = std::max(worstHidden, e);
+            if (f >= 32) worstAfter = std::max(worstAfter, e);  // seen again, re-measured
+            EXPECT_LT(std::hypot(obs[1].position.x - other(f).x, obs[1].position.y - other(f).y), 1.0) << f;
+        }
+        if (rule) {
+            EXPECT_LT(worstHidden, 2.0);
+            EXPECT_LT(worstAfter, 1.0);
+        } else {
+            EXPECT_GT(worstHidden, 10.0);
+            EXPECT_GT(worstAfter, 10.0);
+        }
+    }
+}
+
 TEST(FastMotion, ReversingAtSpeedIsFollowedWithSmallWindows) {
     // 36 px/frame (3.1 m/s at 2 m, f = 700 px, 30 fps) bouncing between two walls with
     // instantaneous reversals, on a VGA frame.
