@@ -62,7 +62,7 @@ void writeTruthCsvHeader(std::ostream& out) {
     out << "frame,time,object,role,class,x,y,z";
     for (const char* cam : {"left", "right"})
         out << ',' << cam << "_u," << cam << "_v," << cam << "_in_image," << cam << "_silhouette_px,"
-            << cam << "_visible_px," << cam << "_touches";
+            << cam << "_visible_px," << cam << "_touches," << cam << "_own_px," << cam << "_own_u," << cam << "_own_v";
     out << '\n';
 }
 
@@ -79,6 +79,8 @@ void writeTruthCsvRows(std::ostream& out, const Scenario& s, const FrameTruth& t
             std::snprintf(buf, sizeof buf, ",%.6f,%.6f,%d,%d,%d,", c.u, c.v, c.inImage ? 1 : 0,
                           c.silhouettePx, c.visiblePx);
             out << buf << touchNames(s, c.touches);
+            std::snprintf(buf, sizeof buf, ",%d,%.6f,%.6f", c.ownPx, c.ownU, c.ownV);
+            out << buf;
         }
         out << '\n';
     }

@@ -1,12 +1,14 @@
 // stereotrack-render end to end: a short sequence on disk that OpenCV can read back.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -42,6 +44,39 @@ TEST(RenderTool, WritesImagesCalibrationAndTruth) {
     // hands_clap_cross: 5 targets, torso, 2 legs, 2 arms.
     EXPECT_EQ(countLines(gOut + "/objects.csv"), 1 + 10);
     EXPECT_EQ(countLines(gOut + "/truth.csv"), 1 + 4 * 10);
+    // Every row as wide as the header; a visible pixel is also an own-region pixel, and
+    // an own-region pixel a silhouette pixel.
+    std::ifstream truth(gOut + "/truth.csv");
+    auto cells = [](const std::string& line) {
+        std::vector<std::string> out(1);
+        for (char ch : line)
+            if (ch == ',')
+                out.emplace_back();
+            else
+                out.back().push_back(ch);
+        return out;
+    };
+    std::string line;
+    ASSERT_TRUE(std::getline(truth, line));
+    const std::vector<std::string> header = cells(line);
+    auto column = [&](const std::string& name) {
+        return size_t(std::find(header.begin(), header.end(), name) - header.begin());
+    };
+    int rows = 0;
+    while (std::getline(truth, line)) {
+        const std::vector<std::string> row = cells(line);
+        ASSERT_EQ(row.size(), header.size()) << line;
+        for (const char* cam : {"left", "right"}) {
+            const std::string c(cam);
+            const int silhouette = std::stoi(row.at(column(c + "_silhouette_px")));
+            const int visible = std::stoi(row.at(column(c + "_visible_px")));
+            const int own = std::stoi(row.at(column(c + "_own_px")));
+            EXPECT_LE(visible, own) << line;
+            EXPECT_LE(own, silhouette) << line;
+        }
+        ++rows;
+    }
+    EXPECT_EQ(rows, 4 * 10);
 }
 
 TEST(RenderTool, RefusesBadArgumentsWithAMessage) {

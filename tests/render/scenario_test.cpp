@@ -119,9 +119,11 @@ TEST(Scenarios, TruthCsvHasOneRowPerObjectAndFrame) {
     int rows = 0;
     std::getline(in, line);
     EXPECT_EQ(line.rfind("frame,time,object,", 0), 0u);
+    const auto columns = std::count(line.begin(), line.end(), ',');
+    EXPECT_EQ(columns, 8 + 2 * 9 - 1);  // frame .. z, then 9 per camera
     while (std::getline(in, line)) {
         ++rows;
-        EXPECT_EQ(std::count(line.begin(), line.end(), ','), 19) << line;
+        EXPECT_EQ(std::count(line.begin(), line.end(), ','), columns) << line;
     }
     EXPECT_EQ(rows, 3 * int(s.scene.objects.size()));
 }
