@@ -27,11 +27,13 @@ void addBody(Scene& scene, const Body& b, const BodyMotion& m, bool arms) {
         scene.objects.push_back(box(side < 0 ? "left_leg" : "right_leg", {0.06, 0.06, 0.5}, kTrousers,
                                     Role::kProp, "trousers",
                                     limb(stationary(b.hip(side)), foot, b.footHalfSize.y() + 0.005)));
+        scene.objects.back().attachedTo = side < 0 ? "left_foot" : "right_foot";
         if (arms) {
             const Motion& hand = side < 0 ? m.leftHand : m.rightHand;
             scene.objects.push_back(box(side < 0 ? "left_arm" : "right_arm", {0.035, 0.035, 0.5}, kShirt,
                                         Role::kProp, "shirt",
                                         limb(stationary(b.shoulder(side)), hand, b.handRadius + 0.005)));
+            scene.objects.back().attachedTo = side < 0 ? "left_hand" : "right_hand";
         }
     }
 }

@@ -66,6 +66,7 @@ Scenario scenarioGripperDistractors(const ScenarioOptions&) {
                                       p.position.y() -= 0.018 + 0.5;
                                       return p;
                                   }));
+    s.scene.objects.back().attachedTo = "gripper";
     s.scene.objects.push_back(box("table", {1.2, 0.02, 0.6}, {0.35f, 0.30f, 0.26f}, Role::kProp, "table",
                                   stationary(V(0, tableTop + 0.02, 1.6))));
     return s;

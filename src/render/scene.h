@@ -42,6 +42,9 @@ struct SceneObject {
     // overlap problem): e.g. "skin" for head and hands, "shoe" for feet.
     std::string colourClass;
     Motion motion;
+    // A prop that moves with a target and is part of how it looks (a foot's own leg, a
+    // hand's arm, the gripper's body): the name of that target, else empty.
+    std::string attachedTo;
 };
 
 // One directional light plus ambient; `intensity(t)` scales everything (illumination

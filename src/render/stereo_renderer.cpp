@@ -228,14 +228,10 @@ public:
           H_(in.table.camera().height) {
         t0_ = in.scenario.frameTime(frame);
         i0_ = intensity(t0_);
-        // Targets and distractors of one class look alike; props only hide.
-        auto coloured = [this](int i) { return objects_[i].role != Role::kProp; };
-        for (int i = 0; i < n_; ++i) {
-            sameClass_[i] = 1u << i;
-            if (!coloured(i)) continue;
+        for (int i = 0; i < n_; ++i)
             for (int j = 0; j < n_; ++j)
-                if (coloured(j) && objects_[j].colourClass == objects_[i].colourClass) sameClass_[i] |= 1u << j;
-        }
+                if (!objects_[j].attachedTo.empty() && objects_[j].attachedTo == objects_[i].name)
+                    attached_[i] |= 1u << j;
         placeObjects();
     }
 
@@ -281,7 +277,7 @@ private:
         for (int c = 0; c < 3; ++c) rad[c] += objects_[object].albedo[c] * s * gain;
     }
     // Nearest object along the ray through pixel position (u, v) among `candidates`;
-    // `ownMask` gets the objects in front of everything outside their colour class.
+    // `ownMask` gets the objects in front of the props attached to them.
     int nearest(const PlacedShape* shapes, uint32_t candidates, double u, double v,
                 Eigen::Vector3d& normal, uint32_t* hitMask = nullptr, uint32_t* ownMask = nullptr) const {
         double rx, ry;
@@ -305,7 +301,7 @@ private:
             for (uint32_t m = hits; m; m &= m - 1) {
                 const int i = std::countr_zero(m);
                 bool front = true;
-                for (uint32_t o = hits & ~sameClass_[i]; o && front; o &= o - 1)
+                for (uint32_t o = hits & attached_[i]; o && front; o &= o - 1)
                     front = depth[size_t(i)] < depth[size_t(std::countr_zero(o))];
                 if (front) *ownMask |= 1u << i;
             }
@@ -332,7 +328,7 @@ private:
     std::unique_ptr<float[]> centreRadiance_;  // 255-scaled colour of the centre ray
     std::vector<int> silhouette_, visible_;
     std::vector<uint32_t> overlaps_, touches_;
-    std::array<uint32_t, 32> sameClass_{};  // per object: targets and distractors of its colour class, itself included
+    std::array<uint32_t, 32> attached_{};  // per object: the props attached to it
     std::vector<int> ownPx_;
     std::vector<double> ownSumX_, ownSumY_;
 };

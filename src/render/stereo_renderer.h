@@ -20,10 +20,10 @@ struct CameraTruth {
     int visiblePx = 0;        // of those, pixels where it is the nearest surface
     uint32_t overlaps = 0;    // bit j: silhouettes of this object and object j share a pixel
     uint32_t touches = 0;     // bit j: visible regions overlap or are 4-adjacent
-    // The object's own region: pixels where it is nearer than everything except the
-    // other targets and distractors of its colour class (props and other colours still
-    // hide it), i.e. what a perfect segmentation of this object alone would see; its
-    // centroid is what a centroid tracker should report while it overlaps a look-alike.
+    // The object's own region: its silhouette less what the props attached to it hide
+    // (a foot's own leg, the gripper's body), i.e. what a perfect segmentation would see
+    // of it if nothing else were there; its centroid is where a centroid tracker should
+    // put it while it overlaps a look-alike or something passes in front of it.
     int ownPx = 0;
     double ownU = 0, ownV = 0;  // centroid of the own region (meaningful when ownPx > 0)
     double visibleFraction() const { return silhouettePx ? double(visiblePx) / silhouettePx : 0; }

@@ -219,8 +219,9 @@ TEST(StereoRenderer, OcclusionIsInTheGroundTruth) {
     EXPECT_TRUE(sawBack);
 }
 
-// A far ball, a nearer ball of its colour class over its right side and a board (a
-// prop) over its bottom; `withTwin` false leaves the nearer ball out.
+// A far ball, a nearer ball of its colour class over its right side, a board attached
+// to the ball (its holder) over its bottom and a second board, not attached, over its
+// top; `withTwin` false leaves the nearer ball and the loose board out.
 Scenario ownRegionScene(bool withTwin) {
     Scenario s;
     s.name = "own";
@@ -241,14 +242,18 @@ Scenario ownRegionScene(bool withTwin) {
     board.kind = ShapeKind::kBox;
     board.halfSize = {0.3, 0.04, 0.01};
     s.scene.objects.push_back(object("ball", Role::kTarget, "skin", ball, {0, 0, 2.2}));
-    s.scene.objects.push_back(object("board", Role::kProp, "grey", board, {0, 0.09, 1.8}));
-    if (withTwin) s.scene.objects.push_back(object("twin", Role::kTarget, "skin", twin, {0.08, 0, 2.0}));
+    s.scene.objects.push_back(object("holder", Role::kProp, "grey", board, {0, 0.09, 1.8}));
+    s.scene.objects.back().attachedTo = "ball";
+    if (withTwin) {
+        s.scene.objects.push_back(object("twin", Role::kTarget, "skin", twin, {0.08, 0, 2.0}));
+        s.scene.objects.push_back(object("board", Role::kProp, "grey", board, {0, -0.09, 1.8}));
+    }
     return s;
 }
 
-TEST(StereoRenderer, OwnRegionIsWhatIsVisibleWithoutTheLookAlikes) {
-    // The own region of an object is hidden by props and other colours, not by its own
-    // class: exactly its visible region in the scene without the others of its class.
+TEST(StereoRenderer, OwnRegionIsWhatIsVisibleWithNothingButWhatIsAttachedToIt) {
+    // The own region of an object is hidden by the props attached to it only: exactly
+    // its visible region in the scene without the look-alike and the loose board.
     const StereoRenderer with(ownRegionScene(true)), without(ownRegionScene(false));
     Image image;
     Plane labels;
@@ -258,8 +263,8 @@ TEST(StereoRenderer, OwnRegionIsWhatIsVisibleWithoutTheLookAlikes) {
         without.renderView(cam, 0, image, &b, &labels);
         const CameraTruth& ball = a.objects[0].camera[cam];
         const CameraTruth& alone = b.objects[0].camera[cam];
-        ASSERT_LT(ball.visiblePx, alone.visiblePx) << "the twin hides part of the ball";
-        ASSERT_LT(alone.visiblePx, alone.silhouettePx) << "the board hides part of the ball";
+        ASSERT_LT(ball.visiblePx, alone.visiblePx) << "the twin and the board hide part of the ball";
+        ASSERT_LT(alone.visiblePx, alone.silhouettePx) << "the holder hides part of the ball";
         EXPECT_EQ(ball.ownPx, alone.visiblePx);
         double sx = 0, sy = 0;
         for (int y = 0; y < labels.height(); ++y)
@@ -267,11 +272,13 @@ TEST(StereoRenderer, OwnRegionIsWhatIsVisibleWithoutTheLookAlikes) {
                 if (labels.view().at(x, y) == 1) sx += x, sy += y;
         EXPECT_NEAR(ball.ownU, sx / alone.visiblePx, 1e-9);
         EXPECT_NEAR(ball.ownV, sy / alone.visiblePx, 1e-9);
-        // The board hides the bottom: the own centroid is above the centre's projection.
+        // The holder hides the bottom: the own centroid is above the centre's projection.
         EXPECT_LT(ball.ownV, ball.v - 1.0);
-        // The twin in front is hidden by nothing: its own region is its silhouette.
+        // Nothing is attached to the twin: its own region is its silhouette, the part the
+        // loose board hides included.
         const CameraTruth& twin = a.objects[2].camera[cam];
-        EXPECT_EQ(twin.ownPx, twin.visiblePx);
+        EXPECT_LT(twin.visiblePx, twin.silhouettePx);
+        EXPECT_EQ(twin.ownPx, twin.silhouettePx);
     }
 }
 

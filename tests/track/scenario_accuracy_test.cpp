@@ -39,7 +39,7 @@ constexpr Expect kScenarios[] = {
     {"three_merge", 0.87, 2, 5},
     {"illumination_half", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
     {"hand_over_face", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
-    {"feet_stepping", 0.80, kFloorSwaps, 5},
+    {"feet_stepping", 0.88, kFloorSwaps, kFloorReacquisition},
 };
 
 TEST(ScenarioAccuracy, TrackerAgainstNaiveBaseline) {

@@ -151,10 +151,10 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
                 // A sphere's centre is seen from any part of its outline (the tracker
                 // completes cut discs), so its truth is the centre's projection (plus the
                 // median offset below, < 0.2 px). A box's centre is not: the face it shows
-                // and the leg over it move its visible centroid by several pixels as it
-                // steps, so its truth is the centroid of its own region (hidden by props
-                // and other colours, not by its own class's other targets), the point a
-                // centroid tracker can report when the box overlaps a same-coloured one.
+                // and its own leg over it move its visible centroid by several pixels as
+                // it steps, so its truth is the centroid of its own region (its silhouette
+                // less what its own leg hides; not what the other foot or the other leg
+                // hides): where a centroid tracker should put it through those.
                 const bool box = objects[o].shape.kind == render::ShapeKind::kBox;
                 tp[t].position = box && ct.ownPx > 0 ? Point2{ct.ownU, ct.ownV} : Point2{ct.u, ct.v};
                 perFrameTruth[t] = box;
