@@ -49,6 +49,8 @@ function(st_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main
     stereotrack_build_flags)
+  # Shared test support (tests/support/*.h).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   if(STEREOTRACK_TEST_PCH)
     _st_test_pch()
     target_precompile_headers(${name} REUSE_FROM stereotrack_test_pch)

@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "allocation_counter.h"
+#include "support/allocation_counter.h"
 #include "capture/libcamera_source.h"
 #include "core/clock.h"
 
@@ -87,7 +87,7 @@ TEST_F(LibcameraSourceOnAFakeHelper, FramesAreThePassedBuffersRecycledWithoutAll
     ASSERT_EQ(src.next(f, 5000), 0) << src.lastError();
     uint64_t previous = f.sequence;
     src.release(f);
-    const uint64_t allocations = gAllocations;
+    const uint64_t allocations = st::test::threadAllocations;
     for (int i = 0; i < 1000; ++i) {
         ASSERT_EQ(src.next(f, 5000), 0) << src.lastError();
         // the helper filled buffer i with i + 1: the view is of that buffer, mapped here
@@ -97,7 +97,7 @@ TEST_F(LibcameraSourceOnAFakeHelper, FramesAreThePassedBuffersRecycledWithoutAll
         previous = f.sequence;
         src.release(f);
     }
-    EXPECT_EQ(gAllocations, allocations) << "heap allocations while streaming";
+    EXPECT_EQ(st::test::threadAllocations, allocations) << "heap allocations while streaming";
     EXPECT_EQ(src.counters().delivered, 1001u);
     EXPECT_EQ(src.counters().errors, 0u);
     src.stop();

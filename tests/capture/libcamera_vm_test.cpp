@@ -15,7 +15,7 @@
 
 #include "capture/libcamera_source.h"
 #include "core/clock.h"
-#include "allocation_counter.h"
+#include "support/allocation_counter.h"
 
 
 namespace st {
@@ -154,13 +154,13 @@ TEST(LibcameraVimc, StreamsAHundredFramesThenSurvivesAnUnplugAndReconnects) {
     expectAHundredFramesRecyclingTheBuffers(src);
     if (HasFatalFailure()) return;
     // this process's part of a frame: a datagram in, a view out, a datagram back
-    const uint64_t allocations = gAllocations;
+    const uint64_t allocations = st::test::threadAllocations;
     for (int i = 0; i < 20; ++i) {
         Frame f;
         ASSERT_EQ(src.next(f, 10000), 0) << src.lastError();
         src.release(f);
     }
-    EXPECT_EQ(gAllocations, allocations) << "heap allocations while streaming";
+    EXPECT_EQ(st::test::threadAllocations, allocations) << "heap allocations while streaming";
     const pid_t firstHelper = src.helperPid();
     Frame held;
     for (int i = 0; i < 3; ++i) {

@@ -12,7 +12,7 @@
 
 #include "capture/v4l2_source.h"
 #include "fake_v4l2_kernel.h"
-#include "allocation_counter.h"
+#include "support/allocation_counter.h"
 
 
 namespace st {
@@ -38,9 +38,9 @@ TEST(V4l2SourceOnADriverModel, StreamsWithoutAllocatingCopyingOrLosingCount) {
         kernel.dropEvery = 7;
         kernel.notReadyEvery = 3;
         V4l2Source src(fakeConfig(kernel, format));
-        const uint64_t beforeStart = gAllocations;
+        const uint64_t beforeStart = st::test::threadAllocations;
         ASSERT_EQ(src.start(), 0) << src.lastError();
-        EXPECT_GT(gAllocations, beforeStart) << "the counting hook sees start()'s allocations";
+        EXPECT_GT(st::test::threadAllocations, beforeStart) << "the counting hook sees start()'s allocations";
         Frame f;
         ASSERT_EQ(src.next(f, 100), 0);
         src.release(f);
@@ -49,7 +49,7 @@ TEST(V4l2SourceOnADriverModel, StreamsWithoutAllocatingCopyingOrLosingCount) {
         std::array<const uint8_t*, kFrames> seen{};
         uint64_t previous = f.sequence, gaps = 0;
         const int readsBefore = kernel.exposureReads;
-        const uint64_t allocations = gAllocations;
+        const uint64_t allocations = st::test::threadAllocations;
         for (int i = 0; i < kFrames; ++i) {
             ASSERT_EQ(src.next(f, 100), 0) << i;
             ASSERT_GT(f.sequence, previous);
@@ -61,7 +61,7 @@ TEST(V4l2SourceOnADriverModel, StreamsWithoutAllocatingCopyingOrLosingCount) {
             seen[size_t(i)] = f.image.data;
             src.release(f);
         }
-        EXPECT_EQ(gAllocations - allocations, 0u) << "heap allocations while streaming";
+        EXPECT_EQ(st::test::threadAllocations - allocations, 0u) << "heap allocations while streaming";
         buffers.insert(seen.begin(), seen.end());
         EXPECT_LE(int(buffers.size()), src.negotiated().buffers);  // the driver's own buffers
         EXPECT_GT(gaps, uint64_t(kFrames / 8));

@@ -25,7 +25,7 @@
 #include "capture/v4l2_device.h"
 #include "capture/v4l2_source.h"
 #include "core/clock.h"
-#include "allocation_counter.h"
+#include "support/allocation_counter.h"
 
 
 namespace st {
@@ -274,7 +274,7 @@ TEST(V4l2Vivid, StreamingAllocatesNothingAndCostsLittleUserCpuPerFrame) {
     }
     // 3 s: rusage's user/system split is sampled at the tick, more frames steady it
     constexpr int kFrames = 180;
-    const uint64_t allocations = gAllocations;
+    const uint64_t allocations = st::test::threadAllocations;
     const int64_t user0 = threadUserNs(), sys0 = threadSystemNs(), cpu0 = threadCpuNs();
     for (int i = 0; i < kFrames; ++i) {
         ASSERT_EQ(src.next(f, 5000), 0);
@@ -283,7 +283,7 @@ TEST(V4l2Vivid, StreamingAllocatesNothingAndCostsLittleUserCpuPerFrame) {
     const int64_t userPerFrame = (threadUserNs() - user0) / kFrames;
     const int64_t sysPerFrame = (threadSystemNs() - sys0) / kFrames;
     const int64_t cpuPerFrame = (threadCpuNs() - cpu0) / kFrames;
-    EXPECT_EQ(gAllocations, allocations) << "heap allocations while streaming";
+    EXPECT_EQ(st::test::threadAllocations, allocations) << "heap allocations while streaming";
     std::printf("v4l2 capture, YUYV 320x180, per frame under TCG over %d frames: thread CPU %.1f us "
                 "(user %.1f us [ru_utime], system incl. the driver's ioctls %.1f us)\n",
                 kFrames, cpuPerFrame / 1e3, userPerFrame / 1e3, sysPerFrame / 1e3);

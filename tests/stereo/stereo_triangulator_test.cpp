@@ -2,30 +2,11 @@
 // accuracy on projected noisy centroids, and no heap allocation per frame.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <random>
 
 #include "stereo/stereo_triangulator.h"
+#include "support/allocation_counter.h"
 #include "stereo_test_util.h"
-
-// Counts heap allocations while armed, to prove process() makes none.
-namespace {
-std::atomic<bool> gCountAllocations{false};
-std::atomic<long> gAllocations{0};
-}  // namespace
-// The replacement pair is malloc/free on purpose; GCC cannot see that both halves match.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(size_t n) {
-    if (gCountAllocations) ++gAllocations;
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace st {
 namespace {
@@ -239,12 +220,10 @@ TEST(StereoTriangulator, ProcessAllocatesNothing) {
         if (id % 5) right.push_back({id, r, 0.1});
     }
     std::vector<StereoTarget> out(32);
-    gAllocations = 0;
-    gCountAllocations = true;
+    const uint64_t before = test::threadAllocations;
     size_t n = 0;
     for (int frame = 0; frame < 100; ++frame) n = st.process(left, right, out);
-    gCountAllocations = false;
-    EXPECT_EQ(gAllocations.load(), 0);
+    EXPECT_EQ(test::threadAllocations - before, 0u);
     EXPECT_EQ(n, 16u);
     (void)st.health().stats();
 }

@@ -2,38 +2,9 @@
 // This binary replaces the global operator new to count every heap allocation.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "support/allocation_counter.h"
 #include "test_images.h"
 #include "vision/segmenter.h"
-
-namespace {
-std::atomic<long> gAllocations{0};
-}
-
-void* operator new(std::size_t n) {
-    ++gAllocations;
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, std::align_val_t a) {
-    ++gAllocations;
-    const size_t al = size_t(a);
-    if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-    throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace st {
 namespace {
@@ -57,7 +28,7 @@ TEST(NoAllocation, SegmentingFramesAndWindowsAfterSetUp) {
     BlobList blobs(256);
     const Rect windows[] = {{10, 10, 64, 64}, {100, 50, 64, 64}, {290, 200, 64, 64}, {-20, -20, 64, 64}};
 
-    const long before = gAllocations.load();
+    const uint64_t before = test::allocations.load();
     size_t found = 0;
     for (int frame = 0; frame < 3; ++frame)
         for (const Image& img : frames) {
@@ -68,12 +39,12 @@ TEST(NoAllocation, SegmentingFramesAndWindowsAfterSetUp) {
             ASSERT_EQ(seg.process(img.view(), windows, blobs), 0);
             found += blobs.size();
         }
-    const long during = gAllocations.load() - before;
-    EXPECT_EQ(during, 0) << "heap allocations while segmenting";
+    const uint64_t during = test::allocations.load() - before;
+    EXPECT_EQ(during, 0u) << "heap allocations while segmenting";
     EXPECT_GT(found, 3u * 4 * 12);  // it did real work
     // The counter works: an allocation is seen.
     auto* p = new int(3);
-    EXPECT_EQ(gAllocations.load() - before, 1);
+    EXPECT_EQ(test::allocations.load() - before, 1u);
     delete p;
 }
 

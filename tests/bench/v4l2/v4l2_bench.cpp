@@ -12,7 +12,7 @@
 
 #include "capture/v4l2_source.h"
 #include "fake_v4l2_kernel.h"
-#include "allocation_counter.h"
+#include "support/allocation_counter.h"
 
 
 namespace st {
@@ -47,7 +47,7 @@ void BM_V4l2SourceNextRelease(benchmark::State& state) {
     for (int i = 0; i < 64; ++i) {
         if (src.next(f, 100) == 0) src.release(f);
     }
-    const uint64_t allocations = gAllocations;
+    const uint64_t allocations = st::test::threadAllocations;
     for (auto _ : state) {
         if (src.next(f, 100) != 0) {
             state.SkipWithError("next() failed");
@@ -56,7 +56,7 @@ void BM_V4l2SourceNextRelease(benchmark::State& state) {
         benchmark::DoNotOptimize(f.image.data);
         src.release(f);
     }
-    reportAllocations(state, gAllocations - allocations);
+    reportAllocations(state, st::test::threadAllocations - allocations);
     state.SetLabel(fourccString(v4l2FormatFourcc(c.format)));
 }
 BENCHMARK(BM_V4l2SourceNextRelease)
