@@ -36,51 +36,72 @@ size_t toLinkPoses(const PoseBatch& batch, std::array<link::TargetPose, kMaxTarg
     return n;
 }
 
-// What every frame's heartbeat says: tracking while any target has a fix.
-proto::Message heartbeat(uint8_t counter, const PoseBatch& batch, double fps) {
-    proto::Message m{};
-    m.type = proto::MessageType::kHeartbeat;
-    bool tracking = false;
-    for (int i = 0; i < batch.count; ++i) tracking |= batch.targets[size_t(i)].hasPosition;
-    const double rawFps = std::clamp(fps * proto::kFpsRawPerHz, 0.0, double(proto::kUnsignedMax));
-    m.heartbeat = proto::Heartbeat{counter, proto::Profile::kTrack, false, tracking,
-                                   uint8_t(proto::kHealthCameraLeft | proto::kHealthCameraRight |
-                                           proto::kHealthCalibrationLoaded | proto::kHealthPairingSynced),
-                                   uint16_t(rawFps), 0};
-    return m;
-}
+// Sent when at least this long has passed since the last, so that with ticks at least
+// every Pipeline::kTickNs the gap never exceeds the protocol's 100 ms.
+constexpr int64_t kHeartbeatDueNs = kHeartbeatPeriodNs - Pipeline::kTickNs;
+// "Tracking": the last batch had a target with a fix and is at most this old.
+constexpr int64_t kTrackingFreshNs = kHeartbeatPeriodNs;
 
-// Heartbeat pacing and the frame-rate estimate shared by both transports.
-class HeartbeatClock {
+// The heartbeat, on its own clock: what the box is doing and what is wrong with it, so
+// that the controller holds for a known reason (a camera lost, no poses) and can tell a
+// blind box from a dead link.
+class HeartbeatState {
 public:
-    // True when a heartbeat is due with this batch; `fps` is then the rate since the last.
-    bool due(int64_t nowNs, uint64_t pair, double& fps) {
-        if (lastNs_ != 0 && nowNs - lastNs_ < kHeartbeatPeriodNs) return false;
-        fps = lastNs_ ? double(pair - lastPair_) * 1e9 / double(nowNs - lastNs_) : 0;
-        lastNs_ = nowNs;
-        lastPair_ = pair;
-        return true;
+    // A batch went out: what "tracking" and the frame rate are made of.
+    void onBatch(const PoseBatch& batch, int64_t nowNs) {
+        tracking_ = false;
+        for (int i = 0; i < batch.count; ++i) tracking_ |= batch.targets[size_t(i)].hasPosition;
+        lastBatchNs_ = nowNs;
+        ++batches_;
     }
-    uint8_t counter = 0;
+    bool due(int64_t nowNs) const { return lastNs_ == 0 || nowNs - lastNs_ >= kHeartbeatDueNs; }
+    // The next heartbeat; `sinkDropped` is the sink's own queue drop count (on CAN,
+    // kErrorCanQueueOverflow while it grows), `busOff` the CAN bus state.
+    proto::Message next(const LinkHealth& h, int64_t nowNs, uint64_t sinkDropped, bool canLink, bool busOff) {
+        const double seconds = lastNs_ ? double(nowNs - lastNs_) * 1e-9 : 0;
+        const double fps = seconds > 0 ? double(batches_ - batchesAtLast_) / seconds : 0;
+        uint8_t health = proto::kHealthCalibrationLoaded;  // the daemon does not run without one
+        if (h.cameraStreaming[0]) health |= proto::kHealthCameraLeft;
+        if (h.cameraStreaming[1]) health |= proto::kHealthCameraRight;
+        if (h.pairing) health |= proto::kHealthPairingSynced;
+        uint16_t errors = 0;
+        if (h.cameraLost[0]) errors |= proto::kErrorCameraLeftLost;
+        if (h.cameraLost[1]) errors |= proto::kErrorCameraRightLost;
+        if (h.framesDropped > droppedAtLast_) errors |= proto::kErrorFramesDropped;
+        if (canLink && sinkDropped > sinkDroppedAtLast_) errors |= proto::kErrorCanQueueOverflow;
+        if (canLink && busOff) errors |= proto::kErrorCanBusOff;
+        proto::Message m{};
+        m.type = proto::MessageType::kHeartbeat;
+        const bool tracking = tracking_ && lastBatchNs_ != 0 && nowNs - lastBatchNs_ < kTrackingFreshNs;
+        const double rawFps = std::clamp(fps * proto::kFpsRawPerHz, 0.0, double(proto::kUnsignedMax));
+        m.heartbeat = proto::Heartbeat{counter_++, proto::Profile::kTrack, false, tracking, health,
+                                       uint16_t(rawFps), errors};
+        lastNs_ = nowNs;
+        batchesAtLast_ = batches_;
+        droppedAtLast_ = h.framesDropped;
+        sinkDroppedAtLast_ = sinkDropped;
+        return m;
+    }
 
 private:
-    int64_t lastNs_ = 0;
-    uint64_t lastPair_ = 0;
+    int64_t lastNs_ = 0, lastBatchNs_ = 0;
+    uint64_t batches_ = 0, batchesAtLast_ = 0, droppedAtLast_ = 0, sinkDroppedAtLast_ = 0;
+    bool tracking_ = false;
+    uint8_t counter_ = 0;
 };
 
-// What both transports send per batch: a heartbeat when due, FrameInfo and the targets
-// in the transport's layout, encoded into a fixed array (no allocation per batch).
+// What both transports send: the heartbeat on its own clock (tick()), and per batch
+// FrameInfo and the targets in the transport's layout, encoded into a fixed array (no
+// allocation per batch).
 template <link::Layout kLayout>
 class ProtocolSink : public PoseSink {
 public:
     int write(const PoseBatch& batch) override {
         const int64_t now = monotonicNs();
-        size_t n = 0;
-        double fps = 0;
-        if (clock_.due(now, batch.pairSequence, fps)) messages_[n++] = heartbeat(clock_.counter++, batch, fps);
+        heartbeat_.onBatch(batch, now);
         const size_t targets = toLinkPoses(batch, poses_);
         const link::FramePoses frame{uint32_t(batch.leftSequence), batch.timestampNs, poses_.data(), targets, 0};
-        n += link::encodeFrame(frame, kLayout, now, messages_.data() + n, messages_.size() - n);
+        const size_t n = link::encodeFrame(frame, kLayout, now, messages_.data(), messages_.size());
         int result = 0;
         for (size_t i = 0; i < n; ++i) {
             const int r = send(messages_[i], now);
@@ -88,16 +109,21 @@ public:
         }
         return result;
     }
+    int tick(const LinkHealth& health, int64_t nowNs) override {
+        if (!heartbeat_.due(nowNs)) return 0;
+        return send(heartbeat_.next(health, nowNs, dropped(), kLayout == link::Layout::kClassic, busOff()), nowNs);
+    }
     std::string_view name() const override { return name_; }
 
 protected:
     virtual int send(const proto::Message& message, int64_t nowNs) = 0;
+    virtual bool busOff() const { return false; }
     std::string name_;
 
 private:
-    HeartbeatClock clock_;
+    HeartbeatState heartbeat_;
     std::array<link::TargetPose, kMaxTargets> poses_{};
-    std::array<proto::Message, 1 + link::messagesFor(kLayout, kMaxTargets)> messages_{};
+    std::array<proto::Message, link::messagesFor(kLayout, kMaxTargets)> messages_{};
 };
 
 class CanSink : public ProtocolSink<link::Layout::kClassic> {
@@ -115,6 +141,10 @@ public:
 
 private:
     int send(const proto::Message& m, int64_t nowNs) override { return transport_.send(m, nowNs); }
+    bool busOff() const override {
+        const link::CanCounters& c = transport_.counters();
+        return c.busOffEvents > c.recoveries;
+    }
     link::SocketCanTransport transport_;
 };
 

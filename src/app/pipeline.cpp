@@ -7,7 +7,9 @@
 #include <cstring>
 #include <pthread.h>
 #include <fcntl.h>
+#include <linux/futex.h>
 #include <sched.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include "app/log.h"
@@ -68,15 +70,24 @@ int Pipeline::start() {
 
 // Producers bump a counter and wake the consumer; a consumer with nothing to do sleeps
 // on the counter (a futex) instead of polling, so idle threads cost nothing and a new
-// item is picked up within a wake-up latency.
+// item is picked up within a wake-up latency. The futex directly, not atomic::wait():
+// the output thread's sleep needs a timeout (heartbeats go out without frames too).
+namespace {
+static_assert(sizeof(std::atomic<uint32_t>) == sizeof(uint32_t) && std::atomic<uint32_t>::is_always_lock_free);
+uint32_t* futexWord(std::atomic<uint32_t>& a) { return reinterpret_cast<uint32_t*>(&a); }
+}  // namespace
+
 void Pipeline::wake(std::atomic<uint32_t>& counter) {
     counter.fetch_add(1, std::memory_order_release);
-    counter.notify_one();
+    syscall(SYS_futex, futexWord(counter), FUTEX_WAKE_PRIVATE, 1, nullptr, nullptr, 0);
 }
 
-void Pipeline::sleepUntilWoken(std::atomic<uint32_t>& counter, uint32_t seen) {
+void Pipeline::sleepUntilWoken(std::atomic<uint32_t>& counter, uint32_t seen, int64_t timeoutNs) {
     if (stopRequested_.load(std::memory_order_relaxed)) return;
-    counter.wait(seen, std::memory_order_acquire);
+    // Returns at once when the counter has moved on from `seen` (EAGAIN); a spurious
+    // return is harmless, every caller re-checks its queue.
+    const timespec ts{time_t(timeoutNs / 1'000'000'000), long(timeoutNs % 1'000'000'000)};
+    syscall(SYS_futex, futexWord(counter), FUTEX_WAIT_PRIVATE, seen, timeoutNs >= 0 ? &ts : nullptr, nullptr, 0);
 }
 
 void Pipeline::stop() {
@@ -149,6 +160,7 @@ void Pipeline::captureLoop(int side) {
         if (r == 0) {
             if (frame.handoverNs == 0) frame.handoverNs = monotonicNs();
             cam.deviceLost.store(false, std::memory_order_relaxed);
+            cam.lastFrameNs.store(frame.handoverNs, std::memory_order_relaxed);
             ++outstanding;
             if (auto dropped = cam.toProcessing.push(frame)) {
                 cam.source->release(*dropped);
@@ -235,6 +247,7 @@ void Pipeline::processingLoop() {
             batch.processedNs = monotonicNs();
             processTime_.record(batch.processedNs - t0);
             pairs_.fetch_add(1, std::memory_order_relaxed);
+            lastPairNs_.store(batch.processedNs, std::memory_order_relaxed);
             while (options_.lossless && toOutput_.size() >= toOutput_.capacity() &&
                    !stopRequested_.load(std::memory_order_relaxed)) {
                 struct timespec ts{0, 20'000};
@@ -262,16 +275,40 @@ void Pipeline::processingLoop() {
     pairer_.flush();
 }
 
+LinkHealth Pipeline::linkHealth(int64_t nowNs) const {
+    LinkHealth h;
+    for (size_t i = 0; i < 2; ++i) {
+        const Camera& c = *cameras_[i];
+        const int64_t last = c.lastFrameNs.load(std::memory_order_relaxed);
+        h.cameraStreaming[i] = last != 0 && nowNs - last < LinkHealth::kStreamingNs;
+        h.cameraLost[i] = c.deviceLost.load(std::memory_order_relaxed);
+        // The queues' counters only: they are atomics, a source's counters belong to its
+        // capture thread (the status dump reads those once a second).
+        h.framesDropped += c.toProcessing.drops();
+    }
+    const int64_t pair = lastPairNs_.load(std::memory_order_relaxed);
+    h.pairing = pair != 0 && nowNs - pair < LinkHealth::kStreamingNs;
+    h.framesDropped += toOutput_.drops() + pairsDropped_.load(std::memory_order_relaxed);
+    return h;
+}
+
+void Pipeline::tickSinks(int64_t nowNs) {
+    const LinkHealth health = linkHealth(nowNs);
+    for (size_t i = 0; i < sinks_.size(); ++i)
+        if (sinks_[i]->tick(health, nowNs) < 0) sinkErrors_[i].fetch_add(1, std::memory_order_relaxed);
+}
+
 void Pipeline::outputLoop() {
     applyThreadSettings("st-output", options_.outputCpu);
     PoseBatch batch;
     for (;;) {
         const uint32_t seen = outputWake_.load(std::memory_order_acquire);
+        tickSinks(monotonicNs());
         if (!toOutput_.pop(batch)) {
             if (stopRequested_.load(std::memory_order_relaxed)) break;
             if (processingDone_.load(std::memory_order_acquire) && toOutput_.size() == 0)
                 finished_.store(true, std::memory_order_release);
-            sleepUntilWoken(outputWake_, seen);
+            sleepUntilWoken(outputWake_, seen, kTickNs);
             continue;
         }
         bool ok = true;

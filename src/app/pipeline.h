@@ -24,10 +24,24 @@ public:
     virtual void process(const Frame& left, const Frame& right, PoseBatch& out) = 0;
 };
 
+// The box's state as the link's heartbeat reports it to the controller.
+struct LinkHealth {
+    std::array<bool, 2> cameraStreaming{};  // a frame came in the last kStreamingNs
+    std::array<bool, 2> cameraLost{};       // the device went away (being reopened)
+    bool pairing = false;                   // a pair was processed in the last kStreamingNs
+    uint64_t framesDropped = 0;             // so far, by the camera, pairing and output queues
+    static constexpr int64_t kStreamingNs = 500'000'000;
+};
+
 // Somewhere poses go (CAN, serial, JSON Lines). Runs on the output thread; a sink must
 // never block tracking: a busy transport drops its oldest data and counts it.
 class PoseSink {
 public:
+    // Called by the output thread before each batch and at least every
+    // Pipeline::kTickNs without one, so that a keep-alive (the link's heartbeat) goes out
+    // on time whether or not frames come: the controller tells a blind box from a dead
+    // one. 0, or a negative errno (counted as a sink error).
+    [[nodiscard]] virtual int tick(const LinkHealth& /*health*/, int64_t /*nowNs*/) { return 0; }
     virtual ~PoseSink() = default;
     // 0, or a negative errno (counted as an output error; the pipeline carries on).
     [[nodiscard]] virtual int write(const PoseBatch& batch) = 0;
@@ -92,6 +106,7 @@ int64_t residentKib();
 // camera's thread to be released, so each FrameSource is used by one thread only.
 class Pipeline {
 public:
+    static constexpr int64_t kTickNs = 10'000'000;  // PoseSink::tick() at least this often
 
     Pipeline(const PipelineOptions& options, std::array<std::unique_ptr<FrameSource>, 2> sources,
              std::unique_ptr<PairProcessor> processor, std::vector<std::unique_ptr<PoseSink>> sinks);
@@ -122,6 +137,7 @@ private:
         std::thread thread;
         std::atomic<bool> running{false};
         std::atomic<bool> deviceLost{false};
+        std::atomic<int64_t> lastFrameNs{0};
         explicit Camera(std::unique_ptr<FrameSource> s, int depth)
             : source(std::move(s)), toProcessing(size_t(depth)), returned(64) {}
     };
@@ -132,7 +148,10 @@ private:
     void applyThreadSettings(const char* name, int cpu);
     void giveBack(int side, const Frame& frame);
     void wake(std::atomic<uint32_t>& counter);
-    void sleepUntilWoken(std::atomic<uint32_t>& counter, uint32_t seen);
+    // Up to `timeoutNs` (< 0: until woken).
+    void sleepUntilWoken(std::atomic<uint32_t>& counter, uint32_t seen, int64_t timeoutNs = -1);
+    LinkHealth linkHealth(int64_t nowNs) const;
+    void tickSinks(int64_t nowNs);
 
     PipelineOptions options_;
     std::array<std::unique_ptr<Camera>, 2> cameras_;
@@ -153,7 +172,7 @@ private:
     bool started_ = false;
 
     std::atomic<uint64_t> pairs_{0}, unpaired_{0}, pairsSkipped_{0}, pairsDropped_{0}, batchesOut_{0}, outputErrors_{0};
-    std::atomic<int64_t> lastOutputNs_{0};
+    std::atomic<int64_t> lastOutputNs_{0}, lastPairNs_{0};
     std::unique_ptr<std::atomic<uint64_t>[]> sinkWritten_, sinkErrors_;
     LatencyHistogram latency_;
     LatencyHistogram processTime_;

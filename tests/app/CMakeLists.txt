@@ -3,7 +3,7 @@ if(NOT TARGET st::app)
 endif()
 st_add_test(app_unit_test
   SOURCES drop_oldest_queue_test.cpp latency_histogram_test.cpp config_test.cpp text_sinks_test.cpp
-          link_sinks_test.cpp
+          link_sinks_test.cpp pipeline_heartbeat_test.cpp
   DEPS st::app LABELS unit)
 
 # The daemon as a process: sd_notify protocol, reloads, signals, malformed configs.
