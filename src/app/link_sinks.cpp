@@ -53,6 +53,7 @@ public:
         for (int i = 0; i < batch.count; ++i) tracking_ |= batch.targets[size_t(i)].hasPosition;
         lastBatchNs_ = nowNs;
         ++batches_;
+        epipolar_ = batch.epipolar;
     }
     bool due(int64_t nowNs) const { return lastNs_ == 0 || nowNs - lastNs_ >= kHeartbeatDueNs; }
     // The next heartbeat; `sinkDropped` is the sink's own queue drop count (on CAN,
@@ -61,12 +62,16 @@ public:
         const double seconds = lastNs_ ? double(nowNs - lastNs_) * 1e-9 : 0;
         const double fps = seconds > 0 ? double(batches_ - batchesAtLast_) / seconds : 0;
         uint8_t health = proto::kHealthCalibrationLoaded;  // the daemon does not run without one
+        if (epipolar_.checked && !epipolar_.drift) health |= proto::kHealthCalibrationConsistent;
         if (h.cameraStreaming[0]) health |= proto::kHealthCameraLeft;
         if (h.cameraStreaming[1]) health |= proto::kHealthCameraRight;
         if (h.pairing) health |= proto::kHealthPairingSynced;
         uint16_t errors = 0;
         if (h.cameraLost[0]) errors |= proto::kErrorCameraLeftLost;
         if (h.cameraLost[1]) errors |= proto::kErrorCameraRightLost;
+        // The rows of matched targets no longer agree: a camera has moved, the 3-D
+        // positions are off (the controller holds, docs/PROTOCOL.md).
+        if (epipolar_.drift) errors |= proto::kErrorCalibration;
         if (h.framesDropped > droppedAtLast_) errors |= proto::kErrorFramesDropped;
         if (canLink && sinkDropped > sinkDroppedAtLast_) errors |= proto::kErrorCanQueueOverflow;
         if (canLink && busOff) errors |= proto::kErrorCanBusOff;
@@ -88,6 +93,7 @@ private:
     uint64_t batches_ = 0, batchesAtLast_ = 0, droppedAtLast_ = 0, sinkDroppedAtLast_ = 0;
     bool tracking_ = false;
     uint8_t counter_ = 0;
+    PoseBatch::Epipolar epipolar_;
 };
 
 // What both transports send: the heartbeat on its own clock (tick()), and per batch

@@ -320,6 +320,17 @@ void Pipeline::outputLoop() {
                 sinkWritten_[i].fetch_add(1, std::memory_order_relaxed);
             }
         }
+        const uint32_t flags = (batch.epipolar.checked ? 1u : 0u) | (batch.epipolar.drift ? 2u : 0u);
+        if (const uint32_t was = epipolarFlags_.exchange(flags, std::memory_order_relaxed); (was ^ flags) & 2u) {
+            if (flags & 2u)
+                ST_LOG_WARNING("calibration: matched targets' rectified rows differ by %.2f px (spread %.2f px): "
+                               "a camera has moved; 3-D positions are off until it is calibrated again",
+                               double(batch.epipolar.medianPx), double(batch.epipolar.sigmaPx));
+            else
+                ST_LOG_INFO("calibration: rectified rows agree again");
+        }
+        epipolarMedianMpx_.store(int32_t(std::lround(batch.epipolar.medianPx * 1000)), std::memory_order_relaxed);
+        epipolarSigmaMpx_.store(int32_t(std::lround(batch.epipolar.sigmaPx * 1000)), std::memory_order_relaxed);
         const int64_t now = monotonicNs();
         latency_.record(now - batch.handoverNs);
         lastOutputNs_.store(now, std::memory_order_relaxed);
@@ -356,6 +367,11 @@ PipelineStats Pipeline::stats() const {
     s.finished = finished_.load(std::memory_order_acquire);
     s.processP50Ns = processTime_.quantileNs(0.5);
     s.processP99Ns = processTime_.quantileNs(0.99);
+    const uint32_t flags = epipolarFlags_.load(std::memory_order_relaxed);
+    s.epipolar.checked = flags & 1u;
+    s.epipolar.drift = flags & 2u;
+    s.epipolar.medianPx = float(epipolarMedianMpx_.load(std::memory_order_relaxed)) / 1000;
+    s.epipolar.sigmaPx = float(epipolarSigmaMpx_.load(std::memory_order_relaxed)) / 1000;
     return s;
 }
 
@@ -400,16 +416,20 @@ std::string statusLine(const PipelineStats& now, const PipelineStats& before, do
 
 std::string statusJson(const PipelineStats& s, double fps) {
     std::string out;
-    char buf[512];
+    char buf[768];
     snprintf(buf, sizeof buf, "{\"fps\":%.2f,\"pairs\":%llu,\"unpaired\":%llu,\"batches_out\":%llu,"
              "\"pairs_skipped\":%llu,\"output_queue_drops\":%llu,\"output_errors\":%llu,"
              "\"latency_us\":{\"p50\":%.1f,\"p99\":%.1f,\"max\":%.1f,\"samples\":%llu},"
-             "\"process_us\":{\"p50\":%.1f,\"p99\":%.1f},\"rss_kib\":%lld,\"cameras\":[",
+             "\"process_us\":{\"p50\":%.1f,\"p99\":%.1f},\"rss_kib\":%lld,"
+             "\"calibration\":{\"checked\":%s,\"drift\":%s,\"row_median_px\":%.3f,\"row_sigma_px\":%.3f},"
+             "\"cameras\":[",
              fps, (unsigned long long)s.pairs, (unsigned long long)s.unpaired,
              (unsigned long long)s.batchesOut, (unsigned long long)s.pairsSkipped, (unsigned long long)s.outputQueueDrops,
              (unsigned long long)s.outputErrors, double(s.latencyP50Ns) / 1e3,
              double(s.latencyP99Ns) / 1e3, double(s.latencyMaxNs) / 1e3,
-             (unsigned long long)s.latencySamples, double(s.processP50Ns) / 1e3, double(s.processP99Ns) / 1e3, (long long)s.residentKib);
+             (unsigned long long)s.latencySamples, double(s.processP50Ns) / 1e3, double(s.processP99Ns) / 1e3, (long long)s.residentKib,
+             s.epipolar.checked ? "true" : "false", s.epipolar.drift ? "true" : "false", double(s.epipolar.medianPx),
+             double(s.epipolar.sigmaPx));
     out += buf;
     for (int i = 0; i < 2; ++i) {
         const CameraStats& c = s.cameras[i];

@@ -94,6 +94,7 @@ struct PipelineStats {
     int64_t processP50Ns = 0, processP99Ns = 0;
     uint64_t latencySamples = 0;
     int64_t residentKib = -1;      // the process's resident set (/proc/self/statm)
+    PoseBatch::Epipolar epipolar;  // the calibration check of the last batch written
     bool finished = false;         // finite inputs ended and every pair was written out
 };
 
@@ -173,6 +174,10 @@ private:
 
     std::atomic<uint64_t> pairs_{0}, unpaired_{0}, pairsSkipped_{0}, pairsDropped_{0}, batchesOut_{0}, outputErrors_{0};
     std::atomic<int64_t> lastOutputNs_{0}, lastPairNs_{0};
+    // The last batch's calibration check, for stats(): checked and drift bits, and the
+    // median and spread in 1/1000 px.
+    std::atomic<uint32_t> epipolarFlags_{0};
+    std::atomic<int32_t> epipolarMedianMpx_{0}, epipolarSigmaMpx_{0};
     std::unique_ptr<std::atomic<uint64_t>[]> sinkWritten_, sinkErrors_;
     LatencyHistogram latency_;
     LatencyHistogram processTime_;

@@ -41,6 +41,13 @@ struct PoseBatch {
     int64_t processedNs = 0;      // when processing finished
     int count = 0;
     std::array<TargetPose, kMaxTargets> targets{};
+    // The stereo stage's calibration check: the rectified row difference of matched
+    // targets over its window (stereo/epipolar_health.h), refreshed every few pairs.
+    struct Epipolar {
+        bool checked = false;      // enough matches in the window to judge
+        bool drift = false;        // bias or spread over the threshold: a camera moved
+        float medianPx = 0, sigmaPx = 0;
+    } epipolar;
 };
 
 }  // namespace st

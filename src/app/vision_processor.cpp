@@ -120,6 +120,15 @@ private:
             if (use_[size_t(i)][1]) right_.push_back({uint32_t(i), {p.right[0], p.right[1]}, 0.1});
         }
         const size_t n = triangulator_->process(left_, right_, stereo_);
+        // The window's median and spread take two selections over it (~5 us): not every pair.
+        if (pairsSinceCheck_++ % kEpipolarCheckEvery == 0) {
+            const EpipolarStats e = triangulator_->health().stats();
+            epipolar_.checked = e.window >= triangulator_->health().minSamples();
+            epipolar_.drift = e.drift;
+            epipolar_.medianPx = e.window ? float(e.median) : 0.0f;
+            epipolar_.sigmaPx = e.window ? float(e.sigma) : 0.0f;
+        }
+        out.epipolar = epipolar_;
         for (size_t k = 0; k < n; ++k) {
             const StereoTarget& s = stereo_[k];
             if (s.status != MatchStatus::kOk || s.id >= uint32_t(out.count)) continue;
@@ -358,6 +367,9 @@ private:
     std::unique_ptr<StereoTriangulator> triangulator_;
     std::vector<TargetObservation> left_, right_;
     std::vector<StereoTarget> stereo_;
+    static constexpr uint64_t kEpipolarCheckEvery = 15;
+    uint64_t pairsSinceCheck_ = 0;
+    PoseBatch::Epipolar epipolar_;
 #endif
 };
 

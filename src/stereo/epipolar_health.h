@@ -35,6 +35,7 @@ public:
 
     void add(double rowErrorPx);
     EpipolarStats stats() const;
+    size_t minSamples() const { return minSamples_; }  // fewer in the window: no verdict
     void reset();
 
 private:

@@ -178,6 +178,36 @@ TEST(SerialSink, HeartbeatsGoOnWithoutFramesAndSayWhatIsWrong) {
     close(master);
 }
 
+TEST(SerialSink, HeartbeatCarriesTheCalibrationCheck) {
+    // Not judged yet: neither consistent nor in error. Judged and agreeing: consistent.
+    // Drifted (a camera moved): the calibration error, on which the controller holds.
+    int master = -1;
+    auto sink = serialSinkOnPty(master);
+    ASSERT_TRUE(sink);
+    PoseBatch b;
+    int64_t t = monotonicNs();
+    auto beatAfter = [&](PoseBatch::Epipolar e) {
+        b.epipolar = e;
+        EXPECT_EQ(sink->write(b), 0);
+        EXPECT_EQ(readMessages(master, 1).size(), 1u);  // FrameInfo (no targets)
+        t += 100'000'000;
+        EXPECT_EQ(sink->tick(allWell(), t), 0);
+        const auto m = readMessages(master, 1);
+        EXPECT_EQ(m.size(), 1u);
+        return m.empty() ? proto::Heartbeat{} : m[0].heartbeat;
+    };
+    const proto::Heartbeat unjudged = beatAfter({false, false, 0, 0});
+    EXPECT_EQ(unjudged.health & proto::kHealthCalibrationConsistent, 0);
+    EXPECT_EQ(unjudged.errors & proto::kErrorCalibration, 0);
+    const proto::Heartbeat agreeing = beatAfter({true, false, 0.05f, 0.1f});
+    EXPECT_NE(agreeing.health & proto::kHealthCalibrationConsistent, 0);
+    EXPECT_EQ(agreeing.errors & proto::kErrorCalibration, 0);
+    const proto::Heartbeat drifted = beatAfter({true, true, 1.5f, 0.1f});
+    EXPECT_EQ(drifted.health & proto::kHealthCalibrationConsistent, 0);
+    EXPECT_NE(drifted.errors & proto::kErrorCalibration, 0);
+    close(master);
+}
+
 TEST(CanSink, NamesTheInterfaceWhenItCannotOpen) {
     std::string error;
     CanOutputConfig config;

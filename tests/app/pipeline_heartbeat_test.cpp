@@ -1,6 +1,7 @@
 // The output thread keeps the link's heartbeat going while no frames come: a camera that
 // vanishes stops the pairs, not the reports. Real pipeline threads, test-pattern
 // cameras (one of which is unplugged on demand), a sink that records what it is told.
+// And the status dump's calibration check.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -134,6 +135,25 @@ TEST(PipelineHeartbeat, SinksAreTickedWithTheCameraStateWhetherOrNotFramesCome) 
     EXPECT_FALSE(back.health.cameraLost[0]);
     EXPECT_TRUE(back.health.cameraStreaming[0]);
     EXPECT_TRUE(back.health.pairing);
+}
+
+}  // namespace
+}  // namespace st
+
+namespace st {
+namespace {
+
+TEST(PipelineStatus, JsonCarriesTheCalibrationCheck) {
+    PipelineStats s;
+    s.cameras[0].name = "left";
+    s.cameras[1].name = "right";
+    s.epipolar = {true, true, 1.5f, 0.25f};
+    const std::string json = statusJson(s, 30);
+    EXPECT_NE(json.find("\"calibration\":{\"checked\":true,\"drift\":true,\"row_median_px\":1.500,\"row_sigma_px\":0.250}"),
+              std::string::npos)
+        << json;
+    EXPECT_EQ(json.front(), '{');
+    EXPECT_EQ(json.back(), '}');
 }
 
 }  // namespace

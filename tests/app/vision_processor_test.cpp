@@ -7,6 +7,9 @@
 #include <cmath>
 
 #include "app/test_pattern_source.h"
+#ifdef STEREOTRACK_HAVE_STEREO
+#include "stereo/calibration_file.h"
+#endif
 
 namespace st {
 namespace {
@@ -94,6 +97,72 @@ TEST(VisionProcessor, ATargetNotInTheSceneIsLost) {
     EXPECT_FALSE(batch.targets[0].seenLeft);
     EXPECT_FALSE(batch.targets[0].hasPosition);
 }
+
+#ifdef STEREOTRACK_HAVE_STEREO
+// The five discs through `pairs` pairs of the test pattern, with `config`'s calibration.
+PoseBatch::Epipolar calibrationCheckAfter(const Config& base, int pairs) {
+    Config config = base;
+    config.file = "test";
+    for (int i = 0; i < 5; ++i) {
+        TargetConfig t;
+        t.name = "disc" + std::to_string(i);
+        const auto rgb = TestPatternSource::discColour(i);
+        t.colour.rgb = {rgb[0], rgb[1], rgb[2]};
+        config.targets.push_back(t);
+    }
+    std::string error;
+    auto processor = makeVisionProcessor(config, error);
+    EXPECT_TRUE(processor) << error;
+    if (!processor) return {};
+    TestPatternSource::Options o;
+    o.fps = 0;
+    TestPatternSource left(o);
+    o.right = true;
+    TestPatternSource right(o);
+    EXPECT_EQ(left.start(), 0);
+    EXPECT_EQ(right.start(), 0);
+    PoseBatch batch;
+    for (int n = 0; n < pairs; ++n) {
+        Frame l, r;
+        EXPECT_EQ(left.next(l, 100), 0);
+        EXPECT_EQ(right.next(r, 100), 0);
+        processor->process(l, r, batch);
+        left.release(l);
+        right.release(r);
+    }
+    return batch.epipolar;
+}
+
+TEST(VisionProcessor, ReportsACameraThatHasMovedSinceCalibration) {
+    // The built-in rig is the one the pattern is drawn with: the matched discs' rectified
+    // rows agree. A calibration file that has the right camera's principal point 1.5 px
+    // lower (as if it had tilted since) makes every row differ by 1.5 px: drift, well
+    // inside the 2 px epipolar gate, so the 3-D positions still come, but wrong.
+    const PoseBatch::Epipolar good = calibrationCheckAfter(Config{}, 40);
+    EXPECT_TRUE(good.checked) << "40 pairs x 5 discs are enough to judge";
+    EXPECT_FALSE(good.drift) << good.medianPx << " px, spread " << good.sigmaPx;
+    EXPECT_LT(std::abs(good.medianPx), 0.2f);
+
+    StereoCalibration moved;
+    for (CameraIntrinsics* k : {&moved.rig.left, &moved.rig.right}) {
+        k->fx = k->fy = 640 * TestPatternSource::kFocalFactor;
+        k->cx = 320;
+        k->cy = 240;
+        k->width = 640;
+        k->height = 480;
+    }
+    moved.rig.right.cy += 1.5;
+    moved.rig.leftToRight.T = {-TestPatternSource::kBaselineM, 0, 0};
+    const std::string path = ::testing::TempDir() + "moved_camera.yml";
+    saveStereoCalibration(moved, path);
+    Config config;
+    config.calibrationFile = path;
+    const PoseBatch::Epipolar bad = calibrationCheckAfter(config, 40);
+    EXPECT_TRUE(bad.checked);
+    EXPECT_TRUE(bad.drift) << bad.medianPx << " px, spread " << bad.sigmaPx;
+    EXPECT_NEAR(std::abs(bad.medianPx), 1.5f, 0.3f);
+}
+#endif
 
 }  // namespace
 }  // namespace st
