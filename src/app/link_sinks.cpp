@@ -36,9 +36,11 @@ size_t toLinkPoses(const PoseBatch& batch, std::array<link::TargetPose, kMaxTarg
     return n;
 }
 
-// Sent when at least this long has passed since the last, so that with ticks at least
-// every Pipeline::kTickNs the gap never exceeds the protocol's 100 ms.
-constexpr int64_t kHeartbeatDueNs = kHeartbeatPeriodNs - Pipeline::kTickNs;
+// Sent when at least this long has passed since the last: with ticks every
+// Pipeline::kTickNs, late by up to another tick on a busy (or emulated) board, the gap
+// stays within the protocol's 100 ms (measured on the emulated arm64 board: 103 ms with
+// one tick of margin, board_loop_test).
+constexpr int64_t kHeartbeatDueNs = kHeartbeatPeriodNs - 2 * Pipeline::kTickNs;
 // "Tracking": the last batch had a target with a fix and is at most this old.
 constexpr int64_t kTrackingFreshNs = kHeartbeatPeriodNs;
 

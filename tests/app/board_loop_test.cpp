@@ -233,7 +233,24 @@ TEST(BoardInTheLoop, PosesOnVcanMatchTheRenderedTruth) {
     uint64_t setsBeforeSwitch = 0;
     int current = 0;                     // the pair both outputs show
     int64_t currentSince = daemonStart;  // captures after this show `current`
+    // Heartbeats once poses flow: the gaps between them, and what they say.
+    struct {
+        int count = 0, healthy = 0, calibrationConsistent = 0;
+        int64_t lastNs = 0, worstGapNs = 0;
+        uint16_t errors = 0;  // OR of every one
+    } beats;
     auto handle = [&](const proto::Message& m, int64_t rx) {
+        if (m.type == proto::MessageType::kHeartbeat && firstPoseNs) {
+            ++beats.count;
+            if (beats.lastNs) beats.worstGapNs = std::max(beats.worstGapNs, rx - beats.lastNs);
+            beats.lastNs = rx;
+            constexpr uint8_t kStreaming =
+                proto::kHealthCameraLeft | proto::kHealthCameraRight | proto::kHealthPairingSynced;
+            beats.healthy += (m.heartbeat.health & kStreaming) == kStreaming;
+            beats.calibrationConsistent += (m.heartbeat.health & proto::kHealthCalibrationConsistent) != 0;
+            beats.errors |= m.heartbeat.errors;
+            return;
+        }
         if (m.type != proto::MessageType::kFrameInfo) {
             sets.add(m);
             return;
@@ -312,6 +329,9 @@ TEST(BoardInTheLoop, PosesOnVcanMatchTheRenderedTruth) {
             printf("  pair %d set %d (+%.0f ms) target %d state %d: %.1f mm at %.2f m (%.1f mm from the previous pair's)\n",
                    c.frame, c.set, c.afterSwitchMs, c.target, c.state, 1000 * c.errorM, c.distanceM,
                    1000 * c.previousErrorM);
+    printf("heartbeats after the first pose set: %d, worst gap %.1f ms, %d with both cameras streaming and pairing, "
+           "%d with the calibration consistent, errors seen 0x%04x\n",
+           beats.count, double(beats.worstGapNs) / 1e6, beats.healthy, beats.calibrationConsistent, beats.errors);
     RecordProperty("positions_compared", int(compared.size()));
 
     EXPECT_EQ(can.undecodable, 0u);
@@ -320,6 +340,13 @@ TEST(BoardInTheLoop, PosesOnVcanMatchTheRenderedTruth) {
     EXPECT_GT(sets.expected, size_t(seq.frames) * size_t(setsPerPair));
     EXPECT_LE(sets.positionsMissing, sets.expected / 10);
     EXPECT_EQ(within, int(compared.size())) << "positions off by more than 1 % of their distance";
+    // The controller holds after 250 ms without one; cameras, pairing and the stereo
+    // check all well while the sequence plays, and no camera lost or calibration error.
+    EXPECT_GT(double(beats.count), 5 * stepS);
+    EXPECT_LT(beats.worstGapNs, 250'000'000);
+    EXPECT_GE(beats.healthy, beats.count * 9 / 10);
+    EXPECT_GT(beats.calibrationConsistent, 0);
+    EXPECT_EQ(beats.errors & (proto::kErrorCameraLeftLost | proto::kErrorCameraRightLost | proto::kErrorCalibration), 0);
     fs::remove_all(dir);
 }
 

@@ -111,14 +111,16 @@ TEST(SerialSink, WritesHeartbeatFrameInfoAndOneTargetFdPerTarget) {
     // Within 100 ms no second heartbeat: the next batch is FrameInfo + targets only.
     b.pairSequence = 1;
     b.leftSequence = 1235;
-    ASSERT_EQ(sink->tick(allWell(), monotonicNs()), 0);
+    const int64_t wrote = monotonicNs();
+    ASSERT_EQ(sink->tick(allWell(), wrote), 0);
     ASSERT_EQ(sink->write(b), 0);
     const auto next = readMessages(master, 3);
     ASSERT_EQ(next.size(), 3u);
     EXPECT_EQ(next[0].type, proto::MessageType::kFrameInfo);
     EXPECT_EQ(next[0].frameInfo.sequence, 1235u);
-    // The next heartbeat says "tracking": target 0 had a fix in the last batch.
-    ASSERT_EQ(sink->tick(allWell(), monotonicNs() + 95'000'000), 0);
+    // The next heartbeat says "tracking": target 0 had a fix in the last batch (95 ms ago).
+    // (ticked on the batch's clock: under qemu-user the reads above take tens of ms)
+    ASSERT_EQ(sink->tick(allWell(), wrote + 95'000'000), 0);
     const auto beat = readMessages(master, 1);
     ASSERT_EQ(beat.size(), 1u);
     EXPECT_EQ(beat[0].type, proto::MessageType::kHeartbeat);
@@ -129,7 +131,7 @@ TEST(SerialSink, WritesHeartbeatFrameInfoAndOneTargetFdPerTarget) {
 
 TEST(SerialSink, HeartbeatsGoOnWithoutFramesAndSayWhatIsWrong) {
     // A camera unplugged: no pairs, so no batches. The controller still gets a heartbeat
-    // every 90-100 ms of ticks (the output thread ticks every 10 ms), which says the left
+    // every 80-100 ms of ticks (the output thread ticks every 10 ms), which says the left
     // camera is lost and nothing is tracked, so it holds for that reason (the firmware
     // treats a lost camera as a box fault), and says when the camera is back.
     int master = -1;
@@ -150,13 +152,13 @@ TEST(SerialSink, HeartbeatsGoOnWithoutFramesAndSayWhatIsWrong) {
     lost.framesDropped = 3;
     int heartbeats = 0;
     for (int64_t t = t0 + 10'000'000; t <= t0 + 1'000'000'000; t += 10'000'000) ASSERT_EQ(sink->tick(lost, t), 0);
-    const auto got = readMessages(master, 12, 300'000'000);  // one more than expected: none
+    const auto got = readMessages(master, 13, 300'000'000);  // one more than expected: none
     for (const proto::Message& m : got) {
         ASSERT_EQ(m.type, proto::MessageType::kHeartbeat);
         ++heartbeats;
-        // The first (90 ms after the batch) still counts it; then nothing is tracked.
+        // The first (80 ms after the batch) still counts it; then nothing is tracked.
         if (heartbeats > 1) {
-            EXPECT_FALSE(m.heartbeat.tracking) << "no batch for " << heartbeats * 90 << " ms";
+            EXPECT_FALSE(m.heartbeat.tracking) << "no batch for " << heartbeats * 80 << " ms";
             EXPECT_EQ(m.heartbeat.fps, 0);
         }
         EXPECT_EQ(m.heartbeat.health & (proto::kHealthCameraLeft | proto::kHealthPairingSynced), 0);
@@ -164,8 +166,8 @@ TEST(SerialSink, HeartbeatsGoOnWithoutFramesAndSayWhatIsWrong) {
         EXPECT_NE(m.heartbeat.errors & proto::kErrorCameraLeftLost, 0);
         EXPECT_EQ(m.heartbeat.errors & proto::kErrorCameraRightLost, 0);
     }
-    // 990 ms of ticks 10 ms apart, a heartbeat when 90 ms have passed: 11, none late.
-    EXPECT_EQ(heartbeats, 11);
+    // 990 ms of ticks 10 ms apart, a heartbeat when 80 ms have passed: 12, none late.
+    EXPECT_EQ(heartbeats, 12);
     // Frames dropped: flagged in the heartbeat after the count grew, not forever.
     EXPECT_NE(got.front().heartbeat.errors & proto::kErrorFramesDropped, 0);
     EXPECT_EQ(got.back().heartbeat.errors & proto::kErrorFramesDropped, 0);
