@@ -42,8 +42,9 @@ double Associator::clusterCost(std::span<const AssociationTarget> targets, std::
                 ++sharing;
                 expectedArea += targets[size_t(members[o])].area;
             }
-        if (t.collapsed) {
-            // Cross / oppose: which side of the meeting point the blob lies on.
+        if (t.collapsed && sharing == 1) {
+            // Cross / oppose: which side of the meeting point the blob lies on (a blob
+            // shared with others holds the meeting point: its side says nothing).
             const double ox = b.cx - t.collapsedAt.x, oy = b.cy - t.collapsedAt.y;
             const double d = std::hypot(ox, oy);
             if (d > 0.5 * t.radius)

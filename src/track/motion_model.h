@@ -62,4 +62,53 @@ Point2 predictVelocityAveraged(const MotionHistory& h, const MotionParams& p);
 enum class Encounter : uint8_t { kCross, kOppose };
 Encounter classifyEncounter(const MotionHistory& h, int k = 6, double tolerance = 0.12);
 
+// A target's own measurements with their frame numbers, newest last: not the positions
+// it was carried at while hidden, which only repeat the prediction.
+class MeasuredTrack {
+public:
+    static constexpr int kCapacity = 12;
+    struct Sample {
+        int64_t frame = 0;
+        Point2 p;
+        double weight = 1;  // how much of the target its measurement saw
+    };
+    void clear() { count_ = 0; }
+    void push(int64_t frame, Point2 p, double weight = 1) {
+        if (count_ == kCapacity) {
+            for (int i = 1; i < kCapacity; ++i) s_[size_t(i - 1)] = s_[size_t(i)];
+            --count_;
+        }
+        s_[size_t(count_++)] = {frame, p, weight};
+    }
+    int size() const { return count_; }
+    const Sample& at(int i) const { return s_[size_t(i)]; }  // 0 oldest
+    const Sample& newest() const { return s_[size_t(count_ - 1)]; }
+
+private:
+    std::array<Sample, kCapacity> s_{};
+    int count_ = 0;
+};
+
+// The path a hidden target is carried on through a merge (paper 1 §4.4: its motion
+// before the overlap, not the blob's): per axis c0 + c1 tau + c2 tau^2, tau = frames
+// after its last measurement, fitted by least squares to the measurements of the last
+// `window` frames before it, each by its weight (a target mostly hidden already is
+// measured off by a pixel or so, towards the part still seen). A quadratic (constant acceleration) follows a target
+// braking into a meeting and turning back (oppose) as well as one slowing while passing
+// through (cross); a line where there are too few measurements for the acceleration.
+struct PathFit {
+    int64_t frame = -1;  // last measurement; -1: no fit
+    Point2 c0, c1, c2;
+    bool valid() const { return frame >= 0; }
+    Point2 at(int64_t f) const {
+        const double t = double(f - frame);
+        return {c0.x + t * (c1.x + t * c2.x), c0.y + t * (c1.y + t * c2.y)};
+    }
+    Point2 velocityAt(int64_t f) const {
+        const double t = double(f - frame);
+        return {c1.x + 2 * t * c2.x, c1.y + 2 * t * c2.y};
+    }
+};
+PathFit fitPath(const MeasuredTrack& track, int window = 8);
+
 }  // namespace st::track

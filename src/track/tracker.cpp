@@ -30,10 +30,19 @@ struct TargetTrack {
     // Stacked inside one blob with another target (paper 1 §4.4).
     bool collapsed = false;
     Point2 collapsedAt, expectedDirection;
+    uint32_t stackedWith = 0;  // bit i: target i was stacked with it since it collapsed
     // The last blob it was measured in alone and whole (frame -1: none since reset):
     // what a blob of the same shape, larger or smaller, is compared with.
     BlobShape last;
+    // Its own measurements, and the path they give while it is hidden inside a merge.
+    MeasuredTrack measured;
+    PathFit hiddenPath;
+    int hiddenFrames = 0;
+    bool heldBehind = false;  // the path ran out from behind the one in front: held there
 };
+
+// Bit of target i in a set of targets (those past 32 share the last one).
+uint32_t targetBit(int i) { return 1u << unsigned(std::min(i, 31)); }
 
 double radiusOf(double area) { return std::sqrt(std::max(area, 1.0) / M_PI); }
 
@@ -90,7 +99,13 @@ struct Tracker::Impl {
             t.velocity = {t.velocity.x * fade, t.velocity.y * fade};
         }
         t.predicted = {t.pos.x + t.velocity.x, t.pos.y + t.velocity.y};
-        if (t.collapsed) {
+        if (t.hiddenPath.valid()) {
+            // Hidden inside a merge: one step of the path of its own motion before it, from
+            // where it was kept (the path may have run out of where it could be hidden).
+            const Point2 next = t.hiddenPath.at(frameIndex), now = t.hiddenPath.at(frameIndex - 1);
+            t.velocity = {next.x - now.x, next.y - now.y};
+            t.predicted = t.heldBehind ? Point2{t.pos.x + t.velocity.x, t.pos.y + t.velocity.y} : next;
+        } else if (t.collapsed) {
             // Nudged towards the side the cross/oppose rule expects, so that the two
             // ends of a separating blob are told apart.
             t.predicted.x += t.expectedDirection.x * 0.3 * t.radius;
@@ -225,6 +240,9 @@ struct Tracker::Impl {
     void accept(TargetTrack& t, Point2 p, float confidence, bool merged);
     void unseen(TargetTrack& t);
     void collapse(TargetTrack& t);
+    // Where a target measured going into a merge and not found in it now is.
+    Point2 hiddenPosition(TargetTrack& t, Point2 fallback, size_t a, size_t n, std::span<const OutlineMatch> match,
+                          std::span<const uint8_t> done);
     void resetTarget(TargetTrack& t, Point2 p, double area);
 };
 
@@ -245,6 +263,10 @@ void Tracker::Impl::resetTarget(TargetTrack& t, Point2 p, double area) {
     t.outline.clear();
     t.outlineWhole = false;
     t.last = {};
+    t.measured.clear();
+    t.measured.push(frameIndex, p);
+    t.hiddenPath = {};
+    t.hiddenFrames = 0;
 }
 
 void Tracker::Impl::accept(TargetTrack& t, Point2 p, float confidence, bool merged) {
@@ -254,6 +276,9 @@ void Tracker::Impl::accept(TargetTrack& t, Point2 p, float confidence, bool merg
     t.unseen = 0;
     t.confidence = confidence;
     t.merged = merged;
+    t.measured.push(frameIndex, p);
+    t.hiddenPath = {};
+    t.hiddenFrames = 0;
 }
 
 void Tracker::Impl::unseen(TargetTrack& t) {
@@ -340,7 +365,7 @@ void Tracker::Impl::measureGroup(int j) {
     const size_t n = std::min(members.size(), match.size());
     auto rangeOf = [](const TargetTrack& t) {
         // Wider the longer it has been hidden: the prediction drifts.
-        return std::clamp(int(4 + 0.5 * std::hypot(t.velocity.x, t.velocity.y) + 2 * t.unseen), 4, 16);
+        return std::clamp(int(4 + 0.5 * std::hypot(t.velocity.x, t.velocity.y) + 2 * t.unseen + t.hiddenFrames), 4, 16);
     };
     for (size_t a = 0; a < n; ++a) {
         const TargetTrack& t = targets[size_t(members[a])];
@@ -451,8 +476,12 @@ void Tracker::Impl::measureGroup(int j) {
     if (config.crossOppose) {
         for (size_t a = 0; a < n; ++a) {
             if (stackedOn[a] < 0) continue;
-            collapse(targets[size_t(members[a])]);
-            collapse(targets[size_t(members[size_t(stackedOn[a])])]);
+            TargetTrack& hidden = targets[size_t(members[a])];
+            TargetTrack& front = targets[size_t(members[size_t(stackedOn[a])])];
+            collapse(hidden);
+            collapse(front);
+            hidden.stackedWith |= targetBit(members[size_t(stackedOn[a])]);
+            front.stackedWith |= targetBit(members[a]);
         }
         // Collapsed targets found apart again: which found position is whose follows
         // from the side each is expected on (cross: beyond, oppose: back).
@@ -461,6 +490,9 @@ void Tracker::Impl::measureGroup(int j) {
                 TargetTrack& s = targets[size_t(members[a])];
                 TargetTrack& u = targets[size_t(members[c])];
                 if (!done[a] || !done[c] || !s.collapsed || !u.collapsed) continue;
+                // Only two that were stacked together: of three meeting, the two found
+                // may never have been at one coordinate, and their sides say nothing.
+                if (config.hiddenPath && !(s.stackedWith & targetBit(members[c]))) continue;
                 const double ux = match[c].centre.x - match[a].centre.x, uy = match[c].centre.y - match[a].centre.y;
                 const double sa = s.expectedDirection.x * ux + s.expectedDirection.y * uy;
                 const double sc = u.expectedDirection.x * ux + u.expectedDirection.y * uy;
@@ -477,9 +509,12 @@ void Tracker::Impl::measureGroup(int j) {
             const RegionCentroid c = centroidNear(mask, b.cls, b.bbox, t.predicted, 0.5 * t.radius + 1);
             accept(t, c.area ? c.centre : t.predicted, 0.4f, true);
         } else {
-            // Hidden behind / inside the others: with the one it is stacked on, else
-            // carried by the prediction, kept inside the blob.
+            // Hidden behind / inside the others: on the path of its own motion going in
+            // (paper 1 §4.4: its motion, not the blob's), else with the one it is
+            // stacked on, else carried by the prediction; kept inside the blob.
             Point2 p = stackedOn[a] >= 0 && config.crossOppose ? match[size_t(stackedOn[a])].centre : t.predicted;
+            if (config.hiddenPath) p = hiddenPosition(t, p, a, n, match, done);
+            ++t.hiddenFrames;
             p.x = std::clamp(p.x, double(b.bbox.x), double(b.bbox.right() - 1));
             p.y = std::clamp(p.y, double(b.bbox.y), double(b.bbox.bottom() - 1));
             t.pos = p;
@@ -511,6 +546,47 @@ void Tracker::Impl::measureGroup(int j) {
     }
 }
 
+Point2 Tracker::Impl::hiddenPosition(TargetTrack& t, Point2 fallback, size_t a, size_t n,
+                                     std::span<const OutlineMatch> match, std::span<const uint8_t> done) {
+    // Only for one measured going in: one predicted into the blob from out of view says
+    // nothing of where it is in it.
+    if (!t.hiddenPath.valid() && t.measured.size() > 0 && frameIndex - t.measured.newest().frame <= 2)
+        t.hiddenPath = fitPath(t.measured, config.pathFrames);
+    if (!t.hiddenPath.valid()) return fallback;
+    t.heldBehind = false;
+    Point2 p = t.hiddenPath.at(frameIndex);
+    // Behind one target alone: its centre is within the difference of their radii of
+    // the front one's, or it would show. The path of one braking behind it and turning
+    // back (oppose) runs out of there; of equal size (radii are known to a pixel or so)
+    // no side can be told: where the front one is.
+    const size_t other = 1 - a;
+    if (config.hiddenInside && n == 2 && done[other]) {
+        const double reach = std::max(0.0, targets[size_t(members[other])].radius - t.radius);
+        const Point2 c = match[other].centre;
+        const double d = std::hypot(p.x - c.x, p.y - c.y);
+        t.heldBehind = reach < 1.0 || d > reach;
+        if (reach < 1.0) p = c;
+        else if (d > reach) p = {c.x + (p.x - c.x) * reach / d, c.y + (p.y - c.y) * reach / d};
+    }
+    // Emerging (or about to vanish): a sliver of its outline that no found target
+    // explains (the edges left after explaining away) places it across the sliver, the
+    // path along it; the path is fitted again with it (weighted less than a whole
+    // view), so that a target braking behind the others (oppose) is seen to stop.
+    // (Not on an outline cut by the frame's edge: a part of a part says little.)
+    if (n > 1 && t.outlineWhole && !ownEdges[0].empty()) {
+        const OutlineMatch m = matchOutline(t.outline, ownEdges[0], p, 6, 0.3);
+        if (m.support * t.outline.edgeCount() >= config.minSliverEdges &&
+            std::hypot(m.centre.x - p.x, m.centre.y - p.y) < 6) {
+            if (config.sliverRefit) {
+                t.measured.push(frameIndex, m.centre, 0.7);
+                t.hiddenPath = fitPath(t.measured, config.pathFrames);
+            }
+            return m.centre;
+        }
+    }
+    return p;
+}
+
 // Remembers how the target came into a meeting (eq. 3): the k-frame average velocity
 // and whether it kept its speed (cross: it will come out beyond) or was slowing down
 // (oppose: it will turn back). Called before this frame's position is added.
@@ -523,6 +599,7 @@ void Tracker::Impl::collapse(TargetTrack& t) {
     const double speed = std::hypot(avg.x, avg.y);
     const double sign = classifyEncounter(before, config.encounterFrames) == Encounter::kCross ? 1.0 : -1.0;
     t.collapsed = true;
+    t.stackedWith = 0;
     t.collapsedAt = t.pos;
     t.expectedDirection = speed > 1e-6 ? Point2{sign * avg.x / speed, sign * avg.y / speed} : Point2{};
 }

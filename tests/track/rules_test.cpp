@@ -71,6 +71,36 @@ TEST(CrossOrOppose, KeptSpeedCrossesSlowingDownOpposes) {
     EXPECT_EQ(classifyEncounter(historyOf({0, 8, 14, 18, 21, 23, 26}), 6), Encounter::kOppose);
 }
 
+TEST(Prediction, HiddenPathFollowsATargetBrakingToATurn) {
+    // Braking at a constant 0.5 px/frame^2 from 5 px/frame: it stops 10 frames on and
+    // comes back. Measured up to frame 6 (with +-0.2 px of noise), the quadratic path
+    // puts it at the turn within a pixel; eq. 3's k-frame average (what carries a
+    // target unseen) runs on at its average speed, 8 px past the turn.
+    MeasuredTrack track;
+    auto x = [](double f) { return 5 * f - 0.25 * f * f; };
+    for (int f = 0; f <= 6; ++f) track.push(f, {x(f) + (f % 2 ? 0.2 : -0.2), 0});
+    const PathFit fit = fitPath(track, 6);
+    ASSERT_TRUE(fit.valid());
+    EXPECT_NEAR(fit.at(10).x, x(10), 1.2);  // 0.89 measured
+    EXPECT_NEAR(fit.at(12).x, x(12), 2.0);  // 1.5, on its way back
+    EXPECT_LT(fit.velocityAt(12).x, 0);
+    MotionHistory h;
+    for (int f = 0; f <= 6; ++f) h.push({x(f) + (f % 2 ? 0.2 : -0.2), 0});
+    const double averaged = h.at(0).x + 4 * averageVelocity(h, 4).x;
+    EXPECT_GT(averaged - x(10), 4.0);
+    // Exact samples of a line or a parabola are reproduced; two samples give their line.
+    MeasuredTrack exact;
+    for (int f = 3; f <= 9; f += 2) exact.push(f, {1 + 2.0 * f + 0.1 * f * f, 4.0 - f});
+    const PathFit e = fitPath(exact, 8);
+    EXPECT_NEAR(e.at(12).x, 1 + 24 + 14.4, 1e-9);
+    EXPECT_NEAR(e.at(12).y, -8, 1e-9);
+    MeasuredTrack two;
+    two.push(0, {0, 0});
+    two.push(2, {4, 2});
+    EXPECT_NEAR(fitPath(two).at(5).x, 10, 1e-9);
+    EXPECT_NEAR(fitPath(two).at(5).y, 5, 1e-9);
+}
+
 // --- masks -----------------------------------------------------------------------
 
 FrameMask maskOf(int w, int h, const std::vector<Disc>& discs) {

@@ -36,7 +36,7 @@ constexpr Expect kScenarios[] = {
     {"gripper_distractors", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
     {"occluder_pass", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
     {"tpose_hands_cross_face", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
-    {"three_merge", 0.87, 2, 5},
+    {"three_merge", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
     {"illumination_half", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
     {"hand_over_face", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
     {"feet_stepping", 0.40, 3, 65},

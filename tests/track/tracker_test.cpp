@@ -19,6 +19,7 @@ using testing::drawDiscs;
 struct Outcome {
     std::vector<double> maxError;  // per target, over frames where it is observable
     int swaps = 0;                 // frames where a target is nearer the other's truth
+    double overlapError = 0;       // of the target behind, while they overlap
 };
 
 TEST(MergeDetection, TargetPassingASameColouredDistractorStaysOnTarget) {
@@ -153,24 +154,31 @@ TEST(Split, TwoTargetsTaughtInsideOneBlobAreSplitAtQuarterPoints) {
 
 // Two equal discs meeting head on and stacking (the front one hides the other
 // completely), then either passing through (cross) or turning back (oppose).
-std::vector<Disc> encounter(int f, bool cross) {
+std::vector<Disc> encounter(int f, bool cross, bool hardBraking = false) {
     const double m = 15;  // frame where they meet
     double a;
     if (cross) {
         a = 40 + 4.0 * f;
     } else {
         const double u = (f - m) / m;  // decelerate into the meeting, accelerate back
-        a = 100 - 60 * u * u;
+        // Braking harder as they close in (a hand clapping): no quadratic follows it.
+        a = hardBraking ? 100 - 60 * std::abs(u * u * u) : 100 - 60 * u * u;
     }
     const double b = 200 - a;
     return {{b, 60, 12}, {a, 60, 12}};  // drawn: B behind, A in front
 }
 
-Outcome runEncounter(bool cross, bool rule) {
+struct EncounterRules {
+    bool crossOppose = true, hiddenPath = true, hiddenInside = true;
+};
+
+Outcome runEncounter(bool cross, EncounterRules rules, bool hardBraking = false) {
     TrackerConfig c = discConfig(200, 120, 2);
-    c.crossOppose = rule;
+    c.crossOppose = rules.crossOppose;
+    c.hiddenPath = rules.hiddenPath;
+    c.hiddenInside = rules.hiddenInside;
     Tracker tracker(c);
-    const auto first = encounter(0, cross);
+    const auto first = encounter(0, cross, hardBraking);
     tracker.initialiseAt(0, {first[1].x, first[1].y});  // target 0 = A
     tracker.initialiseAt(1, {first[0].x, first[0].y});  // target 1 = B
     // Draw B first then A (A in front), report in target order.
@@ -178,13 +186,20 @@ Outcome runEncounter(bool cross, bool rule) {
     Outcome out;
     out.maxError.assign(2, 0);
     for (int f = 0; f < 31; ++f) {
-        const auto d = encounter(f, cross);
+        const auto d = encounter(f, cross, hardBraking);
         drawDiscs(image, d);
         const auto obs = tracker.update(image.view());
         const Disc truth[2] = {d[1], d[0]};
         for (int i = 0; i < 2; ++i) {
             const double sep = std::abs(truth[0].x - truth[1].x);
-            if (sep < 2 * truth[0].r) continue;  // not separate: identities not observable
+            if (sep < 2 * truth[0].r) {
+                // Not separate: identities not observable; the one behind (B) must still
+                // be where it is.
+                if (i == 1)
+                    out.overlapError = std::max(out.overlapError, std::hypot(obs[1].position.x - truth[1].x,
+                                                                             obs[1].position.y - truth[1].y));
+                continue;
+            }
             const double e = std::hypot(obs[size_t(i)].position.x - truth[i].x, obs[size_t(i)].position.y - truth[i].y);
             const double other = std::hypot(obs[size_t(i)].position.x - truth[1 - i].x,
                                             obs[size_t(i)].position.y - truth[1 - i].y);
@@ -196,17 +211,134 @@ Outcome runEncounter(bool cross, bool rule) {
 }
 
 TEST(CrossOrOppose, IdentitiesSurviveStackingBothWays) {
-    for (bool cross : {true, false}) {
-        const Outcome o = runEncounter(cross, true);
-        EXPECT_EQ(o.swaps, 0) << (cross ? "cross" : "oppose");
-        EXPECT_LT(o.maxError[0], 2.0) << (cross ? "cross" : "oppose");
-        EXPECT_LT(o.maxError[1], 2.0) << (cross ? "cross" : "oppose");
-    }
+    // With the hidden one carried on its own path, and by the cross / oppose rule alone.
+    for (bool path : {true, false})
+        for (bool cross : {true, false}) {
+            EncounterRules rules;
+            rules.hiddenPath = path;
+            const Outcome o = runEncounter(cross, rules);
+            EXPECT_EQ(o.swaps, 0) << (cross ? "cross" : "oppose") << " path " << path;
+            EXPECT_LT(o.maxError[0], 2.0) << (cross ? "cross" : "oppose") << " path " << path;
+            EXPECT_LT(o.maxError[1], 2.0) << (cross ? "cross" : "oppose") << " path " << path;
+        }
 }
 
 TEST(CrossOrOppose, WithoutTheRuleOneOfTheEncountersSwaps) {
-    const int swaps = runEncounter(true, false).swaps + runEncounter(false, false).swaps;
+    // (Without the hidden path too: carried on its own path, the hidden one comes out
+    // where it went in either encounter.)
+    EncounterRules none;
+    none.crossOppose = none.hiddenPath = false;
+    const int swaps = runEncounter(true, none).swaps + runEncounter(false, none).swaps;
     EXPECT_GT(swaps, 0);
+}
+
+TEST(HiddenPath, TargetBrakingBehindAnEqualOneStaysWithItUntilItShows) {
+    // Braking ever harder into the meeting (a clap): the quadratic path of the one
+    // behind runs on past the turn. Behind an equal target alone it can only be where
+    // that one is; without that it rides its path out of the blob, 12 px off.
+    EncounterRules rules;
+    const Outcome with = runEncounter(false, rules, true);
+    rules.hiddenInside = false;
+    const Outcome without = runEncounter(false, rules, true);
+    EXPECT_EQ(with.swaps, 0);
+    EXPECT_LT(with.overlapError, 1.5);  // 1.14 measured
+    EXPECT_GT(without.overlapError, 8.0);
+}
+
+// Three discs of one colour at different depths (radii 17, 16, 14.5; the smallest
+// furthest, drawn first) whose paths meet at one point: first they pass through it at
+// a steady 3 px/frame (cross), then each brakes into it and turns back (oppose), as in
+// the renderer's three_merge (Fig. 8d). The one at the back vanishes behind the other
+// two and comes out as a sliver beside them.
+struct ThreeMerge {
+    int frames = 0, framesAllWithin = 0, swaps = 0;
+    double worst = 0;
+};
+
+ThreeMerge runThreeMerge(const TrackerConfig& base) {
+    const double radius[3] = {17, 16, 14.5};
+    const Point2 dir[3] = {{1, 0}, {-0.6, 0.8}, {0.6, 0.8}};
+    const double speed[3] = {5, 4, 3.5};  // px/frame: the nearest is the fastest
+    auto along = [&](int i, int f) {
+        const double v = speed[i];
+        if (f <= 30) return v * (f - 15);
+        if (f <= 40) return 15 * v;
+        const double u = (f - 60) / 20.0;
+        return 2 + (15 * v - 2) * u * u;
+    };
+    auto discsAt = [&](int f) {
+        std::vector<Disc> d(3);
+        for (int i = 0; i < 3; ++i)
+            d[size_t(i)] = {160 + dir[i].x * along(i, f), 120 + dir[i].y * along(i, f), radius[i]};
+        return d;  // a, b, c
+    };
+    TrackerConfig c = base;
+    Tracker tracker(c);
+    for (int i = 0; i < 3; ++i) tracker.initialiseAt(i, {discsAt(0)[size_t(i)].x, discsAt(0)[size_t(i)].y});
+    Image image(320, 240, PixelFormat::kRgb24);
+    ThreeMerge out;
+    bool wrong[3] = {};
+    for (int f = 0; f <= 80; ++f) {
+        const std::vector<Disc> d = discsAt(f);
+        drawDiscs(image, {d[2], d[1], d[0]});  // back to front
+        const auto obs = tracker.update(image.view());
+        // Visible: inside the disc and not behind one drawn after it.
+        int visible[3] = {};
+        for (int i = 0; i < 3; ++i) {
+            const Disc& di = d[size_t(i)];
+            auto in = [&](int k, int x, int y) {
+                return (x - d[size_t(k)].x) * (x - d[size_t(k)].x) + (y - d[size_t(k)].y) * (y - d[size_t(k)].y) <=
+                       d[size_t(k)].r * d[size_t(k)].r;
+            };
+            for (int y = int(di.y - di.r) - 1; y <= int(di.y + di.r) + 1; ++y)
+                for (int x = int(di.x - di.r) - 1; x <= int(di.x + di.r) + 1; ++x) {
+                    bool front = false;
+                    for (int k = 0; k < i; ++k) front |= in(k, x, y);
+                    visible[i] += in(i, x, y) && !front;
+                }
+        }
+        bool all = true, any = false;
+        for (int i = 0; i < 3; ++i) {
+            if (visible[i] == 0) continue;
+            any = true;
+            const Point2 p = obs[size_t(i)].position;
+            const double e = std::hypot(p.x - d[size_t(i)].x, p.y - d[size_t(i)].y);
+            out.worst = std::max(out.worst, e);
+            all &= e <= 2.0;
+            bool onOther = false;
+            for (int k = 0; k < 3; ++k)
+                onOther |= k != i && e > d[size_t(i)].r && std::hypot(p.x - d[size_t(k)].x, p.y - d[size_t(k)].y) < d[size_t(k)].r;
+            out.swaps += onOther && !wrong[i];
+            wrong[i] = onOther;
+        }
+        out.frames += any;
+        out.framesAllWithin += any && all;
+    }
+    return out;
+}
+
+TEST(ThreeMerged, BackTargetIsCarriedOnItsOwnPathAndFoundBySlivers) {
+    // Measured: 75 of 81 frames with all three within 2 px and no swap; the misses are
+    // the back disc showing as a sliver of a few pixels. Without the path it is carried
+    // on one of the others or on the blob's prediction (62 frames, a swap); without the
+    // slivers (70) or without fitting the path again on them (72) the braking one
+    // overshoots its turn.
+    const TrackerConfig base = discConfig(320, 240, 3);
+    const ThreeMerge with = runThreeMerge(base);
+    EXPECT_EQ(with.swaps, 0);
+    EXPECT_GE(with.framesAllWithin, 74) << "of " << with.frames;
+    TrackerConfig noPath = base;
+    noPath.hiddenPath = false;
+    TrackerConfig noSliver = base;
+    noSliver.minSliverEdges = 1 << 20;
+    TrackerConfig noRefit = base;
+    noRefit.sliverRefit = false;
+    const ThreeMerge withoutPath = runThreeMerge(noPath), withoutSliver = runThreeMerge(noSliver),
+                     withoutRefit = runThreeMerge(noRefit);
+    EXPECT_TRUE(withoutPath.swaps > 0 || withoutPath.framesAllWithin <= with.framesAllWithin - 8)
+        << withoutPath.framesAllWithin << " swaps " << withoutPath.swaps;
+    EXPECT_LE(withoutSliver.framesAllWithin, with.framesAllWithin - 3);
+    EXPECT_LE(withoutRefit.framesAllWithin, with.framesAllWithin - 2);
 }
 
 TEST(FastMotion, ReversingAtSpeedIsFollowedWithSmallWindows) {
