@@ -559,7 +559,7 @@ Point2 Tracker::Impl::hiddenPosition(TargetTrack& t, Point2 fallback, size_t a, 
     // the front one's, or it would show. The path of one braking behind it and turning
     // back (oppose) runs out of there; of equal size (radii are known to a pixel or so)
     // no side can be told: where the front one is.
-    const size_t other = 1 - a;
+    const size_t other = a == 0 ? 1 : 0;
     if (config.hiddenInside && n == 2 && done[other]) {
         const double reach = std::max(0.0, targets[size_t(members[other])].radius - t.radius);
         const Point2 c = match[other].centre;
@@ -808,6 +808,8 @@ Tracker::Tracker(TrackerConfig config) {
     if (config.maxWindowFraction <= 0 || config.maxWindowFraction > 1)
         throw std::invalid_argument("tracker: maxWindowFraction must be in (0, 1]");
     if (config.reacquireEvery < 1) throw std::invalid_argument("tracker: reacquireEvery must be >= 1");
+    if (config.pathFrames < 2 || config.pathFrames >= MeasuredTrack::kCapacity)
+        throw std::invalid_argument("tracker: pathFrames must be 2..11");
     for (size_t i = 0; i < config.targets.size(); ++i) {
         const int c = config.targets[i].colourClass;
         if (c < 0 || c >= int(config.segmenter.classes.size()))

@@ -80,17 +80,20 @@ struct TrackerConfig {
     // oppose rule of eq. 3 (off: by their predicted positions alone; tests only).
     bool crossOppose = true;
     // A target hidden inside a merge is carried on the path its own measurements before
-    // it give (a least-squares quadratic), not on the target it is stacked on (off: on
-    // that target, or the k-frame prediction; tests only).
+    // it give (a least-squares quadratic), not on the target it is stacked on; and the
+    // cross / oppose rule swaps the sides of two found apart only if they were stacked
+    // together (off: on that target or the k-frame prediction, the rule for any two
+    // collapsed; tests only).
     bool hiddenPath = true;
-    int pathFrames = 6;        // the measurements of this many frames give the path
+    int pathFrames = 6;        // the measurements of this many frames give the path (2..11)
     // A hidden target's outline showing by at least this many edge pixels that no found
     // target explains (a sliver beside the others) places it, and the path is fitted again
     // with that position (off: the path from before it was hidden; tests only).
     int minSliverEdges = 4;
     bool sliverRefit = true;
-    // A hidden target's path is stopped where its disc would reach out of the blob
-    // (off: the path wherever it goes; tests only).
+    // Behind one target alone, a hidden target's centre is kept within the difference of
+    // their radii of that one's (equal: on it), where its path may run out of (off: the
+    // path wherever it goes; tests only).
     bool hiddenInside = true;
 };
 
