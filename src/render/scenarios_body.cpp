@@ -27,11 +27,13 @@ void addBody(Scene& scene, const Body& b, const BodyMotion& m, bool arms) {
         scene.objects.push_back(box(side < 0 ? "left_leg" : "right_leg", {0.06, 0.06, 0.5}, kTrousers,
                                     Role::kProp, "trousers",
                                     limb(stationary(b.hip(side)), foot, b.footHalfSize.y() + 0.005)));
+        scene.objects.back().attachedTo = side < 0 ? "left_foot" : "right_foot";
         if (arms) {
             const Motion& hand = side < 0 ? m.leftHand : m.rightHand;
             scene.objects.push_back(box(side < 0 ? "left_arm" : "right_arm", {0.035, 0.035, 0.5}, kShirt,
                                         Role::kProp, "shirt",
                                         limb(stationary(b.shoulder(side)), hand, b.handRadius + 0.005)));
+            scene.objects.back().attachedTo = side < 0 ? "left_hand" : "right_hand";
         }
     }
 }
@@ -116,7 +118,7 @@ Scenario scenarioFeetStepping(const ScenarioOptions&) {
     s.traits.maxMergedTargets = 2;
     s.frameCount = 200;
     Body b;
-    b.depth = 2.4;
+    b.depth = 3.0;
     BodyMotion m = tPose(b);
     const V l = b.foot(-1), r = b.foot(+1), up(0, -0.12, 0);
     m.leftFoot = stopAndGo({{0.5, l}, {0.9, l + up}, {1.3, l}, {2.1, l}, {2.5, l + up}, {2.9, l},

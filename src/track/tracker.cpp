@@ -241,7 +241,8 @@ struct Tracker::Impl {
     void unseen(TargetTrack& t);
     void collapse(TargetTrack& t);
     // Where a target measured going into a merge and not found in it now is.
-    Point2 hiddenPosition(TargetTrack& t, Point2 fallback, size_t a, size_t n, std::span<const OutlineMatch> match,
+    Point2 hiddenPosition(TargetTrack& t, Point2 fallback, const Rect& blobBox, size_t a, size_t n,
+                          std::span<const OutlineMatch> match,
                           std::span<const uint8_t> done);
     void resetTarget(TargetTrack& t, Point2 p, double area);
 };
@@ -513,10 +514,15 @@ void Tracker::Impl::measureGroup(int j) {
             // (paper 1 §4.4: its motion, not the blob's), else with the one it is
             // stacked on, else carried by the prediction; kept inside the blob.
             Point2 p = stackedOn[a] >= 0 && config.crossOppose ? match[size_t(stackedOn[a])].centre : t.predicted;
-            if (config.hiddenPath) p = hiddenPosition(t, p, a, n, match, done);
+            if (config.hiddenPath) p = hiddenPosition(t, p, b.bbox, a, n, match, done);
             ++t.hiddenFrames;
-            p.x = std::clamp(p.x, double(b.bbox.x), double(b.bbox.right() - 1));
-            p.y = std::clamp(p.y, double(b.bbox.y), double(b.bbox.bottom() - 1));
+            // Predicted well outside the blob: hidden by something else next to it, not
+            // inside it: the prediction stands.
+            if (stackedOn[a] >= 0 || config.besideBlobRadii < 0 ||
+                distanceToBox(p, b.bbox) <= config.besideBlobRadii * t.radius) {
+                p.x = std::clamp(p.x, double(b.bbox.x), double(b.bbox.right() - 1));
+                p.y = std::clamp(p.y, double(b.bbox.y), double(b.bbox.bottom() - 1));
+            }
             t.pos = p;
             t.history.push(t.pos);
             t.state = TargetState::kPredicted;
@@ -546,7 +552,7 @@ void Tracker::Impl::measureGroup(int j) {
     }
 }
 
-Point2 Tracker::Impl::hiddenPosition(TargetTrack& t, Point2 fallback, size_t a, size_t n,
+Point2 Tracker::Impl::hiddenPosition(TargetTrack& t, Point2 fallback, const Rect& blobBox, size_t a, size_t n,
                                      std::span<const OutlineMatch> match, std::span<const uint8_t> done) {
     // Only for one measured going in: one predicted into the blob from out of view says
     // nothing of where it is in it.
@@ -558,9 +564,12 @@ Point2 Tracker::Impl::hiddenPosition(TargetTrack& t, Point2 fallback, size_t a, 
     // Behind one target alone: its centre is within the difference of their radii of
     // the front one's, or it would show. The path of one braking behind it and turning
     // back (oppose) runs out of there; of equal size (radii are known to a pixel or so)
-    // no side can be told: where the front one is.
+    // no side can be told: where the front one is. Only for one stacked on it (it
+    // appeared at its coordinate), and not for one whose path runs beside the blob: one
+    // hidden by something else there (a leg over a foot) is not behind the other.
     const size_t other = a == 0 ? 1 : 0;
-    if (config.hiddenInside && n == 2 && done[other]) {
+    const bool inside = config.besideBlobRadii < 0 || distanceToBox(p, blobBox) <= config.besideBlobRadii * t.radius;
+    if (config.hiddenInside && n == 2 && done[other] && inside && t.collapsed) {
         const double reach = std::max(0.0, targets[size_t(members[other])].radius - t.radius);
         const Point2 c = match[other].centre;
         const double d = std::hypot(p.x - c.x, p.y - c.y);

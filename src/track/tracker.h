@@ -91,10 +91,16 @@ struct TrackerConfig {
     // with that position (off: the path from before it was hidden; tests only).
     int minSliverEdges = 4;
     bool sliverRefit = true;
-    // Behind one target alone, a hidden target's centre is kept within the difference of
-    // their radii of that one's (equal: on it), where its path may run out of (off: the
-    // path wherever it goes; tests only).
+    // Stacked behind one target alone, a hidden target's centre is kept within the
+    // difference of their radii of that one's (equal: on it), where its path may run out
+    // of (off: the path wherever it goes; tests only).
     bool hiddenInside = true;
+    // A target with no edges of its own in a blob is hidden. Predicted farther than
+    // `besideBlobRadii` of its radii outside that blob's box, it is hidden by something
+    // else next to it (a leg over a standing foot, the other foot beside it) and keeps
+    // its prediction; nearer, it is inside the blob (behind the others) and is kept in
+    // the box (a negative value: always kept in the box; tests only).
+    double besideBlobRadii = 1.5;
 };
 
 // One target in one frame.
