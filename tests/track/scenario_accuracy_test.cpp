@@ -39,7 +39,7 @@ constexpr Expect kScenarios[] = {
     {"three_merge", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
     {"illumination_half", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
     {"hand_over_face", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
-    {"feet_stepping", 0.88, kFloorSwaps, kFloorReacquisition},
+    {"feet_stepping", 0.92, kFloorSwaps, kFloorReacquisition},
 };
 
 TEST(ScenarioAccuracy, TrackerAgainstNaiveBaseline) {
