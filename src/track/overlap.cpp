@@ -88,16 +88,17 @@ int lumaAt(const ImageView& f, int x, int y) {
 }  // namespace
 
 void collectShadingEdges(const ImageView& frame, const FrameMask& mask, int cls, const Rect& region,
-                         double minContrast, std::vector<EdgePoint>& out) {
+                         double minContrast, std::vector<EdgePoint>& out, ShadingScratch& scratch) {
     if (isBayer(frame.format) || frame.empty()) return;
     // Margins: one pixel for the blur, one for the Sobel stencil, one for the thinning.
     const Rect c = intersect(region, inflate(intersect(frame.bounds(), mask.bounds()), -4));
     if (c.empty()) return;
     const Rect g = inflate(c, 3);
     const int gw = g.width, gh = g.height;
-    thread_local std::vector<int16_t> luma;
-    thread_local std::vector<int32_t> blurred, mag;
-    thread_local std::vector<int8_t> dir;
+    std::vector<int16_t>& luma = scratch.luma;
+    std::vector<int32_t>& blurred = scratch.blurred;
+    std::vector<int32_t>& mag = scratch.mag;
+    std::vector<int8_t>& dir = scratch.dir;
     luma.assign(size_t(gw) * size_t(gh), 0);
     for (int y = 0; y < gh; ++y)
         for (int x = 0; x < gw; ++x) luma[size_t(y) * size_t(gw) + size_t(x)] = int16_t(lumaAt(frame, g.x + x, g.y + y));

@@ -52,9 +52,14 @@ void collectEdges(const FrameMask& mask, int cls, const Rect& region, std::vecto
 // gradient (3x3 blur, Sobel, |gx| + |gy| per pixel) is at least `minContrast` of the
 // class pixels' mean luminance there (shading scales with the light, sensor noise does
 // not), thinned to the ridge across the step. Bayer frames give none (the mosaic is no
-// luminance).
+// luminance). `scratch` is the caller's (it grows to the largest region, then stays).
+struct ShadingScratch {
+    std::vector<int16_t> luma;
+    std::vector<int32_t> blurred, mag;
+    std::vector<int8_t> dir;
+};
 void collectShadingEdges(const ImageView& frame, const FrameMask& mask, int cls, const Rect& region,
-                         double minContrast, std::vector<EdgePoint>& out);
+                         double minContrast, std::vector<EdgePoint>& out, ShadingScratch& scratch);
 
 // Centroid and area of the class pixels in `region` within `radius` of `centre`, keeping
 // only pixels for which `centre` is the nearest of `others` in the sense of

@@ -78,6 +78,7 @@ struct Tracker::Impl {
     std::vector<Rect> windows;
     BlobList blobs{512};
     std::vector<EdgePoint> edges, scratch;
+    ShadingScratch shadingScratch;
     std::vector<std::vector<EdgePoint>> ownEdges;
     std::vector<AssociationTarget> assoc;
     AssociationResult assignment;

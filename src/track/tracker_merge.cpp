@@ -141,7 +141,7 @@ void Tracker::Impl::measureGroup(int j) {
             // edge) are theirs; the rest join the mask edges left, and the targets not
             // found yet are matched again on both.
             scratch.clear();
-            collectShadingEdges(*frame, mask, b.cls, b.bbox, config.shadingContrast, scratch);
+            collectShadingEdges(*frame, mask, b.cls, b.bbox, config.shadingContrast, scratch, shadingScratch);
             std::erase_if(scratch, [&](const EdgePoint& e) {
                 for (size_t a = 0; a < n; ++a) {
                     if (!done[a]) continue;
