@@ -14,8 +14,8 @@
 namespace st {
 namespace {
 
-TEST(VisionProcessor, FindsEveryTargetWhereTheRigProjectsIt) {
-    Config config;
+// The test pattern's five discs as targets, by colour.
+void addDiscTargets(Config& config) {
     config.file = "test";
     for (int i = 0; i < 5; ++i) {
         TargetConfig t;
@@ -24,15 +24,29 @@ TEST(VisionProcessor, FindsEveryTargetWhereTheRigProjectsIt) {
         t.colour.rgb = {rgb[0], rgb[1], rgb[2]};
         config.targets.push_back(t);
     }
+}
+
+// Both cameras of the test pattern, as fast as they are read.
+struct PatternPair {
+    static TestPatternSource::Options options(bool right) {
+        TestPatternSource::Options o;
+        o.fps = 0;
+        o.right = right;
+        return o;
+    }
+    TestPatternSource left{options(false)}, right{options(true)};
+};
+
+TEST(VisionProcessor, FindsEveryTargetWhereTheRigProjectsIt) {
+    Config config;
+    addDiscTargets(config);
     std::string error;
     auto processor = makeVisionProcessor(config, error);
     ASSERT_TRUE(processor) << error;
 
-    TestPatternSource::Options o;
-    o.fps = 0;
-    TestPatternSource left(o);
-    o.right = true;
-    TestPatternSource right(o);
+    PatternPair pattern;
+    TestPatternSource& left = pattern.left;
+    TestPatternSource& right = pattern.right;
     ASSERT_EQ(left.start(), 0);
     ASSERT_EQ(right.start(), 0);
     PoseBatch batch;
@@ -102,23 +116,14 @@ TEST(VisionProcessor, ATargetNotInTheSceneIsLost) {
 // The five discs through `pairs` pairs of the test pattern, with `config`'s calibration.
 PoseBatch::Epipolar calibrationCheckAfter(const Config& base, int pairs) {
     Config config = base;
-    config.file = "test";
-    for (int i = 0; i < 5; ++i) {
-        TargetConfig t;
-        t.name = "disc" + std::to_string(i);
-        const auto rgb = TestPatternSource::discColour(i);
-        t.colour.rgb = {rgb[0], rgb[1], rgb[2]};
-        config.targets.push_back(t);
-    }
+    addDiscTargets(config);
     std::string error;
     auto processor = makeVisionProcessor(config, error);
     EXPECT_TRUE(processor) << error;
     if (!processor) return {};
-    TestPatternSource::Options o;
-    o.fps = 0;
-    TestPatternSource left(o);
-    o.right = true;
-    TestPatternSource right(o);
+    PatternPair pattern;
+    TestPatternSource& left = pattern.left;
+    TestPatternSource& right = pattern.right;
     EXPECT_EQ(left.start(), 0);
     EXPECT_EQ(right.start(), 0);
     PoseBatch batch;
