@@ -58,9 +58,8 @@ public:
         epipolar_ = batch.epipolar;
     }
     bool due(int64_t nowNs) const { return lastNs_ == 0 || nowNs - lastNs_ >= kHeartbeatDueNs; }
-    // The next heartbeat; `sinkDropped` is the sink's own queue drop count (on CAN,
-    // kErrorCanQueueOverflow while it grows), `busOff` the CAN bus state.
-    proto::Message next(const LinkHealth& h, int64_t nowNs, uint64_t sinkDropped, bool canLink, bool busOff) {
+    // The next heartbeat; `transportErrors`: the transport's own error bits since the last.
+    proto::Message next(const LinkHealth& h, int64_t nowNs, uint16_t transportErrors) {
         const double seconds = lastNs_ ? double(nowNs - lastNs_) * 1e-9 : 0;
         const double fps = seconds > 0 ? double(batches_ - batchesAtLast_) / seconds : 0;
         uint8_t health = proto::kHealthCalibrationLoaded;  // the daemon does not run without one
@@ -68,15 +67,13 @@ public:
         if (h.cameraStreaming[0]) health |= proto::kHealthCameraLeft;
         if (h.cameraStreaming[1]) health |= proto::kHealthCameraRight;
         if (h.pairing) health |= proto::kHealthPairingSynced;
-        uint16_t errors = 0;
+        uint16_t errors = transportErrors;
         if (h.cameraLost[0]) errors |= proto::kErrorCameraLeftLost;
         if (h.cameraLost[1]) errors |= proto::kErrorCameraRightLost;
         // The rows of matched targets no longer agree: a camera has moved, the 3-D
         // positions are off (the controller holds, docs/PROTOCOL.md).
         if (epipolar_.drift) errors |= proto::kErrorCalibration;
         if (h.framesDropped > droppedAtLast_) errors |= proto::kErrorFramesDropped;
-        if (canLink && sinkDropped > sinkDroppedAtLast_) errors |= proto::kErrorCanQueueOverflow;
-        if (canLink && busOff) errors |= proto::kErrorCanBusOff;
         proto::Message m{};
         m.type = proto::MessageType::kHeartbeat;
         const bool tracking = tracking_ && lastBatchNs_ != 0 && nowNs - lastBatchNs_ < kTrackingFreshNs;
@@ -86,13 +83,12 @@ public:
         lastNs_ = nowNs;
         batchesAtLast_ = batches_;
         droppedAtLast_ = h.framesDropped;
-        sinkDroppedAtLast_ = sinkDropped;
         return m;
     }
 
 private:
     int64_t lastNs_ = 0, lastBatchNs_ = 0;
-    uint64_t batches_ = 0, batchesAtLast_ = 0, droppedAtLast_ = 0, sinkDroppedAtLast_ = 0;
+    uint64_t batches_ = 0, batchesAtLast_ = 0, droppedAtLast_ = 0;
     bool tracking_ = false;
     uint8_t counter_ = 0;
     PoseBatch::Epipolar epipolar_;
@@ -119,13 +115,14 @@ public:
     }
     int tick(const LinkHealth& health, int64_t nowNs) override {
         if (!heartbeat_.due(nowNs)) return 0;
-        return send(heartbeat_.next(health, nowNs, dropped(), kLayout == link::Layout::kClassic, busOff()), nowNs);
+        return send(heartbeat_.next(health, nowNs, transportErrors()), nowNs);
     }
     std::string_view name() const override { return name_; }
 
 protected:
     virtual int send(const proto::Message& message, int64_t nowNs) = 0;
-    virtual bool busOff() const { return false; }
+    // The transport's error bits for the heartbeat being made (none on serial).
+    virtual uint16_t transportErrors() { return 0; }
     std::string name_;
 
 private:
@@ -149,11 +146,17 @@ public:
 
 private:
     int send(const proto::Message& m, int64_t nowNs) override { return transport_.send(m, nowNs); }
-    bool busOff() const override {
+    // The queue dropping frames since the last heartbeat, and the bus being off.
+    uint16_t transportErrors() override {
         const link::CanCounters& c = transport_.counters();
-        return c.busOffEvents > c.recoveries;
+        uint16_t errors = 0;
+        if (c.dropped > droppedAtLastHeartbeat_) errors |= proto::kErrorCanQueueOverflow;
+        if (c.busOffEvents > c.recoveries) errors |= proto::kErrorCanBusOff;
+        droppedAtLastHeartbeat_ = c.dropped;
+        return errors;
     }
     link::SocketCanTransport transport_;
+    uint64_t droppedAtLastHeartbeat_ = 0;
 };
 
 class SerialSink : public ProtocolSink<link::Layout::kFd> {

@@ -37,14 +37,14 @@ struct LinkHealth {
 // never block tracking: a busy transport drops its oldest data and counts it.
 class PoseSink {
 public:
+    virtual ~PoseSink() = default;
+    // 0, or a negative errno (counted as an output error; the pipeline carries on).
+    [[nodiscard]] virtual int write(const PoseBatch& batch) = 0;
     // Called by the output thread before each batch and at least every
     // Pipeline::kTickNs without one, so that a keep-alive (the link's heartbeat) goes out
     // on time whether or not frames come: the controller tells a blind box from a dead
     // one. 0, or a negative errno (counted as a sink error).
     [[nodiscard]] virtual int tick(const LinkHealth& /*health*/, int64_t /*nowNs*/) { return 0; }
-    virtual ~PoseSink() = default;
-    // 0, or a negative errno (counted as an output error; the pipeline carries on).
-    [[nodiscard]] virtual int write(const PoseBatch& batch) = 0;
     virtual std::string_view name() const = 0;
     virtual uint64_t dropped() const { return 0; }
 };
