@@ -135,6 +135,10 @@ StereoRenderer::StereoRenderer(Scenario scenario, RenderOptions options)
         throw std::invalid_argument("scenario '" + scenario_.name +
                                     "': both cameras need the same non-empty image size");
     if (options_.samplesPerPixel < 1) options_.samplesPerPixel = 1;
+    const std::vector<SceneObject>& objects = scenario_.scene.objects;
+    for (size_t i = 0; i < objects.size(); ++i)
+        for (size_t j = 0; j < objects.size(); ++j)
+            if (!objects[j].attachedTo.empty() && objects[j].attachedTo == objects[i].name) attached_[i] |= 1u << j;
     tables_[0] = RayTable(rig.left);
     tables_[1] = RayTable(rig.right);
     poses_[1].leftToCamera = rig.leftToRight;
@@ -217,6 +221,7 @@ public:
         const std::vector<float>& background;
         const std::vector<float>& noise;
         const std::vector<std::array<float, 3>>& samples;
+        const std::array<uint32_t, StereoRenderer::kMaxObjects>& attached;  // per object: props attached to it
         double exposure;
         bool cull;
         uint64_t noiseKey;
@@ -228,10 +233,6 @@ public:
           H_(in.table.camera().height) {
         t0_ = in.scenario.frameTime(frame);
         i0_ = intensity(t0_);
-        for (int i = 0; i < n_; ++i)
-            for (int j = 0; j < n_; ++j)
-                if (!objects_[j].attachedTo.empty() && objects_[j].attachedTo == objects_[i].name)
-                    attached_[i] |= 1u << j;
         placeObjects();
     }
 
@@ -301,7 +302,7 @@ private:
             for (uint32_t m = hits; m; m &= m - 1) {
                 const int i = std::countr_zero(m);
                 bool front = true;
-                for (uint32_t o = hits & attached_[i]; o && front; o &= o - 1)
+                for (uint32_t o = hits & in_.attached[size_t(i)]; o && front; o &= o - 1)
                     front = depth[size_t(i)] < depth[size_t(std::countr_zero(o))];
                 if (front) *ownMask |= 1u << i;
             }
@@ -328,7 +329,6 @@ private:
     std::unique_ptr<float[]> centreRadiance_;  // 255-scaled colour of the centre ray
     std::vector<int> silhouette_, visible_;
     std::vector<uint32_t> overlaps_, touches_;
-    std::array<uint32_t, 32> attached_{};  // per object: the props attached to it
     std::vector<int> ownPx_;
     std::vector<double> ownSumX_, ownSumY_;
 };
@@ -583,6 +583,7 @@ void StereoRenderer::renderCamera(int cam, int frame, Image* out, Plane* labels,
         background_[cam],
         noise_,
         samples_,
+        attached_,
         options_.exposure < 0 ? scenario_.exposure : options_.exposure,
         options_.cullToBounds,
         splitmix64(options_.seed * 0x100000001B3ull + uint64_t(frame) * 2 + uint64_t(cam))};

@@ -94,6 +94,7 @@ private:
     std::array<std::vector<float>, 2> background_;  // linear RGB per pixel at intensity 1
     std::vector<float> noise_;                      // Gaussian noise samples (+0.5 rounding)
     std::vector<std::array<float, 3>> samples_;     // sub-pixel x, y and time offset
+    std::array<uint32_t, kMaxObjects> attached_{};  // per object: bit j, object j is attached to it
 };
 
 }  // namespace st::render
