@@ -138,7 +138,8 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
         std::vector<std::vector<TruthPoint>> truthFrames;
         std::vector<std::vector<Observation>> trackerFrames, naiveFrames;
         std::vector<std::vector<double>> offX(nt), offY(nt);
-        std::vector<bool> perFrameTruth(nt, false);
+        std::vector<bool> isBox(nt);  // truth per frame (below), not centre plus offset
+        for (size_t t = 0; t < nt; ++t) isBox[t] = objects[size_t(objectOf[t])].shape.kind == render::ShapeKind::kBox;
         double windowPixels = 0;
         const char* trace = std::getenv("TRACK_TRACE");
         for (int f = 0; f < scenario.frameCount; ++f) {
@@ -155,9 +156,7 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
                 // it steps, so its truth is the centroid of its own region (its silhouette
                 // less what its own leg hides; not what the other foot or the other leg
                 // hides): where a centroid tracker should put it through those.
-                const bool box = objects[o].shape.kind == render::ShapeKind::kBox;
-                tp[t].position = box && ct.ownPx > 0 ? Point2{ct.ownU, ct.ownV} : Point2{ct.u, ct.v};
-                perFrameTruth[t] = box;
+                tp[t].position = isBox[t] && ct.ownPx > 0 ? Point2{ct.ownU, ct.ownV} : Point2{ct.u, ct.v};
                 tp[t].radius = std::sqrt(ct.silhouettePx / M_PI);
                 tp[t].evaluated = ct.inImage && ct.visiblePx > 0;
                 tp[t].group = classOf.at(objects[o].colourClass);
@@ -196,7 +195,7 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
         MetricsAccumulator mt{int(nt)}, mn{int(nt)};
         for (size_t f = 0; f < truthFrames.size(); ++f) {
             for (size_t t = 0; t < nt; ++t)
-                if (!perFrameTruth[t]) {
+                if (!isBox[t]) {
                     truthFrames[f][t].position.x += cr.offset[t].x;
                     truthFrames[f][t].position.y += cr.offset[t].y;
                 }
