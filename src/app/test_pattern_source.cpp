@@ -66,13 +66,17 @@ int TestPatternSource::next(Frame& frame, int timeoutMs) {
         return -ETIMEDOUT;
     }
     const int index = int(freeBuffer - busy_.begin());
-    render(images_[size_t(index)], produced_);
-    busy_[size_t(index)] = true;
-    frame.image = images_[size_t(index)].view();
     // Unpaced (fps 0, replay at full speed): a virtual 30 Hz clock, identical for both
     // cameras, so pairs still match by timestamp.
     frame.timestampNs = options_.fps > 0 ? due : produced_ * (1'000'000'000LL / 30);
     frame.sequence = options_.fps > 0 ? uint64_t(due / (1'000'000'000LL / options_.fps)) : uint64_t(produced_);
+    // Paced, the scene is that of the frame's time slot (its trigger count), as a real
+    // one would be: the two cameras start a fraction of a frame apart, so their own frame
+    // counts may differ by one for the same slot, and a pair (matched by trigger count)
+    // would show the discs one frame apart (the stereo check read 1.8 px of row spread).
+    render(images_[size_t(index)], options_.fps > 0 ? int64_t(frame.sequence) : produced_);
+    busy_[size_t(index)] = true;
+    frame.image = images_[size_t(index)].view();
     frame.handoverNs = monotonicNs();
     frame.bufferId = index;
     frame.hasTriggerCount = true;
