@@ -57,6 +57,9 @@ double Associator::clusterCost(std::span<const AssociationTarget> targets, std::
         } else {
             const double e = distanceToBox(t.predicted, b.bbox);
             cost += e * e + 0.25 * r2;
+            // Too far outside to be hidden in it: hidden by something else, not there.
+            // (Not one stacked with others: it is in their blob, wherever its path runs.)
+            if (!t.collapsed && t.hiddenReach >= 0 && e > t.hiddenReach) cost += 4 * r2;
         }
         // Blob size against what the targets in it should add up to (counted once per
         // blob, by its first member).

@@ -18,6 +18,9 @@ struct AssociationTarget {
     double radius = 4;      // expected, pixels
     double area = 50;       // expected blob area
     double gate = 20;       // candidate blobs must come this close (bbox distance)
+    // Predicted farther than this outside a blob's box, the target cannot be inside that
+    // blob behind others of its colour (negative: no limit).
+    double hiddenReach = -1;
     // Collapsed targets (stacked inside one blob, paper 1 §4.4): positions say nothing,
     // the expected direction away from `collapsedAt` does (cross or oppose).
     bool collapsed = false;

@@ -53,6 +53,13 @@ void Tracker::Impl::unseen(TargetTrack& t) {
         return;
     }
     t.pos = t.predicted;
+    if (config.unseenPath && config.hiddenPath) {
+        // Only for one measured just before: one predicted for a while says nothing of
+        // where its path goes. predict() follows the path from the next frame on.
+        if (!t.hiddenPath.valid() && t.measured.size() > 0 && frameIndex - t.measured.newest().frame <= 2)
+            t.hiddenPath = fitPath(t.measured, config.pathFrames);
+        if (t.hiddenPath.valid()) t.pos = t.hiddenPath.at(frameIndex);
+    }
     t.history.push(t.pos);
     t.state = TargetState::kPredicted;
     t.confidence = float(0.3 * std::pow(0.9, t.unseen));
@@ -74,6 +81,7 @@ void Tracker::Impl::measure() {
                      : -1;  // not tracked: reacquire() decides
         if (a.gate > 0 && (t.history.size() < 3 || !t.sizeKnown))
             a.gate = std::max(a.gate, 0.5 * std::min(t.window.width, t.window.height));  // motion unknown
+        a.hiddenReach = config.besideBlobRadii < 0 ? -1.0 : config.besideBlobRadii * a.radius;
         a.collapsed = t.collapsed;
         a.collapsedAt = t.collapsedAt;
         a.expectedDirection = t.expectedDirection;

@@ -95,12 +95,23 @@ struct TrackerConfig {
     // difference of their radii of that one's (equal: on it), where its path may run out
     // of (off: the path wherever it goes; tests only).
     bool hiddenInside = true;
+    // A hidden target showing a sliver of its own outline is placed by the sliver
+    // before the hold above, and not moved into the blob's box: a part of it shows, so
+    // it is not wholly behind the others (off: held, then the sliver looked for near the
+    // held position, and kept in the box; tests only).
+    bool sliverFirst = true;
     // A target with no edges of its own in a blob is hidden. Predicted farther than
     // `besideBlobRadii` of its radii outside that blob's box, it is hidden by something
     // else next to it (a leg over a standing foot, the other foot beside it) and keeps
     // its prediction; nearer, it is inside the blob (behind the others) and is kept in
-    // the box (a negative value: always kept in the box; tests only).
-    double besideBlobRadii = 1.5;
+    // the box. Its disc that far off cannot be inside the blob, so the association
+    // counts that blob as unlikely for it as seeing it nowhere (a negative value: always
+    // kept in the box, no such cost; tests only).
+    double besideBlobRadii = 1.0;
+    // A target seen in no blob (hidden by something not of its colour: a prop, a leg
+    // over a foot) is carried on the path of its own measurements, as one hidden inside
+    // a merge is (off: on the fading k-frame prediction; tests only).
+    bool unseenPath = true;
 };
 
 // One target in one frame.

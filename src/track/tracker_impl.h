@@ -251,10 +251,16 @@ struct Tracker::Impl {
     void accept(TargetTrack& t, Point2 p, float confidence, bool merged);
     void unseen(TargetTrack& t);
     void collapse(TargetTrack& t);
-    // Where a target measured going into a merge and not found in it now is.
-    Point2 hiddenPosition(TargetTrack& t, Point2 fallback, const Rect& blobBox, size_t a, size_t n,
-                          std::span<const OutlineMatch> match,
-                          std::span<const uint8_t> done);
+    // Where a target measured going into a merge and not found in it now is, and
+    // whether a sliver of its own outline placed it there.
+    struct HiddenPlace {
+        Point2 position;
+        bool bySliver = false;
+    };
+    HiddenPlace hiddenPosition(TargetTrack& t, Point2 fallback, size_t a, size_t n,
+                               std::span<const OutlineMatch> match, std::span<const uint8_t> done);
+    // A sliver of a hidden target's outline (edges no found target explains) near `from`.
+    bool findSliver(TargetTrack& t, Point2 from, size_t n, Point2& at);
     void resetTarget(TargetTrack& t, Point2 p, double area);
 };
 

@@ -225,12 +225,17 @@ void Tracker::Impl::measureGroup(int j) {
             // (paper 1 §4.4: its motion, not the blob's), else with the one it is
             // stacked on, else carried by the prediction; kept inside the blob.
             Point2 p = stackedOn[a] >= 0 && config.crossOppose ? match[size_t(stackedOn[a])].centre : t.predicted;
-            if (config.hiddenPath) p = hiddenPosition(t, p, b.bbox, a, n, match, done);
+            bool bySliver = false;
+            if (config.hiddenPath) {
+                const HiddenPlace h = hiddenPosition(t, p, a, n, match, done);
+                p = h.position;
+                bySliver = h.bySliver && config.sliverFirst;
+            }
             ++t.hiddenFrames;
             // Predicted well outside the blob: hidden by something else next to it, not
-            // inside it: the prediction stands.
-            if (stackedOn[a] >= 0 || config.besideBlobRadii < 0 ||
-                distanceToBox(p, b.bbox) <= config.besideBlobRadii * t.radius) {
+            // inside it: the prediction stands. Placed by a sliver of its own: it stands.
+            if (!bySliver && (stackedOn[a] >= 0 || config.besideBlobRadii < 0 ||
+                              distanceToBox(p, b.bbox) <= config.besideBlobRadii * t.radius)) {
                 p.x = std::clamp(p.x, double(b.bbox.x), double(b.bbox.right() - 1));
                 p.y = std::clamp(p.y, double(b.bbox.y), double(b.bbox.bottom() - 1));
             }
@@ -263,24 +268,26 @@ void Tracker::Impl::measureGroup(int j) {
     }
 }
 
-Point2 Tracker::Impl::hiddenPosition(TargetTrack& t, Point2 fallback, const Rect& blobBox, size_t a, size_t n,
-                                     std::span<const OutlineMatch> match, std::span<const uint8_t> done) {
+Tracker::Impl::HiddenPlace Tracker::Impl::hiddenPosition(TargetTrack& t, Point2 fallback, size_t a, size_t n,
+                                                          std::span<const OutlineMatch> match,
+                                                          std::span<const uint8_t> done) {
     // Only for one measured going in: one predicted into the blob from out of view says
     // nothing of where it is in it.
     if (!t.hiddenPath.valid() && t.measured.size() > 0 && frameIndex - t.measured.newest().frame <= 2)
         t.hiddenPath = fitPath(t.measured, config.pathFrames);
-    if (!t.hiddenPath.valid()) return fallback;
+    if (!t.hiddenPath.valid()) return {fallback, false};
     t.heldBehind = false;
-    Point2 p = t.hiddenPath.at(frameIndex);
+    Point2 p = t.hiddenPath.at(frameIndex), found;
+    // A sliver of its own where its path is: part of it shows, so it is not wholly
+    // behind the others and the hold below does not apply.
+    if (config.sliverFirst && findSliver(t, p, n, found)) return {found, true};
     // Behind one target alone: its centre is within the difference of their radii of
     // the front one's, or it would show. The path of one braking behind it and turning
     // back (oppose) runs out of there; of equal size (radii are known to a pixel or so)
     // no side can be told: where the front one is. Only for one stacked on it (it
-    // appeared at its coordinate), and not for one whose path runs beside the blob: one
-    // hidden by something else there (a leg over a foot) is not behind the other.
+    // appeared at its coordinate); one showing a sliver of its own was placed above.
     const size_t other = a == 0 ? 1 : 0;
-    const bool inside = config.besideBlobRadii < 0 || distanceToBox(p, blobBox) <= config.besideBlobRadii * t.radius;
-    if (config.hiddenInside && n == 2 && done[other] && inside && t.collapsed) {
+    if (config.hiddenInside && n == 2 && done[other] && t.collapsed) {
         const double reach = std::max(0.0, targets[size_t(members[other])].radius - t.radius);
         const Point2 c = match[other].centre;
         const double d = std::hypot(p.x - c.x, p.y - c.y);
@@ -288,23 +295,27 @@ Point2 Tracker::Impl::hiddenPosition(TargetTrack& t, Point2 fallback, const Rect
         if (reach < 1.0) p = c;
         else if (d > reach) p = {c.x + (p.x - c.x) * reach / d, c.y + (p.y - c.y) * reach / d};
     }
+    if (findSliver(t, p, n, found)) return {found, true};
+    return {p, false};
+}
+
+bool Tracker::Impl::findSliver(TargetTrack& t, Point2 from, size_t n, Point2& at) {
     // Emerging (or about to vanish): a sliver of its outline that no found target
     // explains (the edges left after explaining away) places it across the sliver, the
     // path along it; the path is fitted again with it (weighted less than a whole
     // view), so that a target braking behind the others (oppose) is seen to stop.
     // (Not on an outline cut by the frame's edge: a part of a part says little.)
-    if (n > 1 && t.outlineWhole && !ownEdges[0].empty()) {
-        const OutlineMatch m = matchOutline(t.outline, ownEdges[0], p, 6, 0.3);
-        if (m.support * t.outline.edgeCount() >= config.minSliverEdges &&
-            std::hypot(m.centre.x - p.x, m.centre.y - p.y) < 6) {
-            if (config.sliverRefit) {
-                t.measured.push(frameIndex, m.centre, 0.7);
-                t.hiddenPath = fitPath(t.measured, config.pathFrames);
-            }
-            return m.centre;
-        }
+    if (n < 2 || !t.outlineWhole || ownEdges[0].empty()) return false;
+    const OutlineMatch m = matchOutline(t.outline, ownEdges[0], from, 6, 0.3);
+    if (m.support * t.outline.edgeCount() < config.minSliverEdges ||
+        std::hypot(m.centre.x - from.x, m.centre.y - from.y) >= 6)
+        return false;
+    if (config.sliverRefit) {
+        t.measured.push(frameIndex, m.centre, 0.7);
+        t.hiddenPath = fitPath(t.measured, config.pathFrames);
     }
-    return p;
+    at = m.centre;
+    return true;
 }
 
 // Remembers how the target came into a meeting (eq. 3): the k-frame average velocity

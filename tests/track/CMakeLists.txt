@@ -6,7 +6,7 @@ target_link_libraries(track_scenario_report PRIVATE track_scenario_harness stere
 
 
 # The rules of paper 1 §4 and the tracker on hand-drawn frames (no OpenCV, no renderer).
-st_add_test(track_unit_test SOURCES rules_test.cpp tracker_test.cpp
+st_add_test(track_unit_test SOURCES rules_test.cpp tracker_test.cpp hidden_test.cpp
             DEPS st::track LABELS unit)
 
 # The renderer's scenarios, tracker against the naive baseline (about 18 s of CPU:

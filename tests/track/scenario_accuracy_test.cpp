@@ -39,7 +39,7 @@ constexpr Expect kScenarios[] = {
     {"three_merge", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
     {"illumination_half", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
     {"hand_over_face", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
-    {"feet_stepping", 0.92, kFloorSwaps, kFloorReacquisition},
+    {"feet_stepping", 0.96, kFloorSwaps, kFloorReacquisition},
 };
 
 TEST(ScenarioAccuracy, TrackerAgainstNaiveBaseline) {
@@ -64,6 +64,22 @@ TEST(ScenarioAccuracy, TrackerAgainstNaiveBaseline) {
         EXPECT_LE(c.maxWindowArea, 640 * 480 / 16) << e.scenario;
     }
     std::printf("\n%s", table.c_str());
+}
+
+TEST(ScenarioAccuracy, FeetHiddenByALegAndTheOtherFootArePlacedByTheirSlivers) {
+    // The right foot passing behind the standing left one, its own leg and the left foot
+    // hiding all but a sliver of it (frames 160, 187): placed by the sliver before being
+    // held on the left foot's centre, it stays within 2 px; held first, 8.6 px off.
+    // Measured: 97.0 % of frames all within 2 px with the rule, 94.5 % without.
+    RunOptions without;
+    without.naive = false;
+    without.base.sliverFirst = false;
+    RunOptions with = without;
+    with.base.sliverFirst = true;
+    const double a = runScenario("feet_stepping", with).cameras[0].tracker.coverage();
+    const double b = runScenario("feet_stepping", without).cameras[0].tracker.coverage();
+    std::printf("feet_stepping: %.1f %% with the sliver first, %.1f %% without\n", 100 * a, 100 * b);
+    EXPECT_GE(a - b, 0.015);
 }
 
 TEST(ScenarioAccuracy, FastSwingsAreFollowedInSmallWindows) {

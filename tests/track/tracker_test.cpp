@@ -346,7 +346,7 @@ TEST(Hidden, TargetHiddenBesideAnotherKeepsItsPlace) {
     // foot) while a same-coloured one comes to stand just below it (the other foot).
     // The hidden one has no edges in the other's blob and keeps its prediction; were
     // it kept inside the nearest blob's box, it would be dragged onto the other target
-    // (40 px off) and stay there when it reappears.
+    // while hidden (40 px off; found again where it stands when it reappears).
     for (bool rule : {true, false}) {
         TrackerConfig c = discConfig(320, 240, 2);
         if (!rule) c.besideBlobRadii = -1;
@@ -375,7 +375,6 @@ TEST(Hidden, TargetHiddenBesideAnotherKeepsItsPlace) {
             EXPECT_LT(worstAfter, 1.0);
         } else {
             EXPECT_GT(worstHidden, 10.0);
-            EXPECT_GT(worstAfter, 10.0);
         }
     }
 }
