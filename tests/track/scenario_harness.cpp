@@ -22,6 +22,14 @@ BodyPart partOf(const std::string& name) {
     return BodyPart::kNone;
 }
 
+// Where a user clicks on a target: its centre's projection, unless that is outside the
+// image (a target cut by the frame's edge), then the centroid of the part that shows.
+// (A click outside the image teaches the colour from no pixels at all.)
+Point2 clickOn(const render::CameraTruth& ct) {
+    if (ct.inImage || ct.ownPx == 0) return {ct.u, ct.v};
+    return {ct.ownU, ct.ownV};
+}
+
 }  // namespace
 
 ScenarioTargets targetsOf(const render::Scenario& scenario) {
@@ -59,8 +67,8 @@ TrackerConfig taughtConfig(const render::StereoRenderer& renderer, int cam, cons
                 truth.objects[size_t(bestObj)].camera[size_t(cam)].visiblePx)
                 bestObj = o;
         }
-        const auto& ct = truth.objects[size_t(bestObj)].camera[size_t(cam)];
-        clicks.push_back({int(std::lround(ct.u)), int(std::lround(ct.v))});
+        const Point2 click = clickOn(truth.objects[size_t(bestObj)].camera[size_t(cam)]);
+        clicks.push_back({int(std::lround(click.x)), int(std::lround(click.y))});
     }
     // Hue keys the classes (paper 1 §4.1): the shaded side of a target is as much the
     // target as the lit side, so the intensity limits are left wide.
@@ -93,8 +101,7 @@ TrackerConfig taughtConfig(const render::StereoRenderer& renderer, int cam, cons
         s.colourClass = st.classOf.at(objects[size_t(st.objectOf[t])].colourClass);
         s.part = partOf(s.name);
         config.targets.push_back(s);
-        const auto& ct = truth.objects[size_t(st.objectOf[t])].camera[size_t(cam)];
-        if (firstPositions) firstPositions->push_back({ct.u, ct.v});
+        if (firstPositions) firstPositions->push_back(clickOn(truth.objects[size_t(st.objectOf[t])].camera[size_t(cam)]));
     }
     return config;
 }
@@ -122,7 +129,7 @@ ScenarioRun runScenario(const std::string& name, const RunOptions& options) {
         NaiveTracker naive(config);
         CameraRun cr;
         // T-pose when every target is a body part and the first frame is one; else the
-        // clicks (the first frame's projections).
+        // clicks (clickOn() in the first frame).
         cr.tposeInitialised = tracker.initialiseFromTPose(image.view());
         for (size_t t = 0; t < objectOf.size(); ++t) {
             if (!cr.tposeInitialised) tracker.initialiseAt(int(t), first[t]);

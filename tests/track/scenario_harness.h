@@ -50,7 +50,8 @@ ScenarioTargets targetsOf(const render::Scenario& scenario);
 
 // A tracker configuration for camera `cam` of the rendered scenario: colour classes
 // taught from clicks on the first frame, one target per scene target (body parts by
-// name); `firstPositions` gets each target's projection in the first frame.
+// name); `firstPositions` gets each target's click in the first frame (its projection, or
+// the centroid of what shows of it when that is outside the image).
 TrackerConfig taughtConfig(const render::StereoRenderer& renderer, int cam, const TrackerConfig& base = {},
                            std::vector<Point2>* firstPositions = nullptr);
 
