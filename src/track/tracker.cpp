@@ -53,12 +53,12 @@ void Tracker::Impl::unseen(TargetTrack& t) {
         return;
     }
     t.pos = t.predicted;
-    if (config.unseenPath && config.hiddenPath) {
-        // Only for one measured just before: one predicted for a while says nothing of
-        // where its path goes. predict() follows the path from the next frame on.
-        if (!t.hiddenPath.valid() && t.measured.size() > 0 && frameIndex - t.measured.newest().frame <= 2)
-            t.hiddenPath = fitPath(t.measured, config.pathFrames);
-        if (t.hiddenPath.valid()) t.pos = t.hiddenPath.at(frameIndex);
+    // Only for one measured just before: one predicted for a while says nothing of where
+    // its path goes. predict() follows the path from the next frame on.
+    if (config.unseenPath && config.hiddenPath && !t.hiddenPath.valid() && t.measured.size() > 0 &&
+        frameIndex - t.measured.newest().frame <= 2) {
+        t.hiddenPath = fitPath(t.measured, config.pathFrames);
+        if (t.hiddenPath.valid()) t.pos = nearFrame(t.hiddenPath.at(frameIndex), t.radius);
     }
     t.history.push(t.pos);
     t.state = TargetState::kPredicted;

@@ -99,6 +99,11 @@ struct Tracker::Impl {
         return r.x > 0 && r.y > 0 && r.right() < config.width && r.bottom() < config.height;
     }
 
+    // `p` kept within `margin` of the frame.
+    Point2 nearFrame(Point2 p, double margin) const {
+        return {std::clamp(p.x, -margin, config.width - 1 + margin), std::clamp(p.y, -margin, config.height - 1 + margin)};
+    }
+
     void predict(TargetTrack& t) {
         // Eq. 3 (k-frame average) while the last positions were not measured alone:
         // estimates inside a merge are too noisy for eq. 2's difference of differences.
@@ -121,6 +126,11 @@ struct Tracker::Impl {
             // ends of a separating blob are told apart.
             t.predicted.x += t.expectedDirection.x * 0.3 * t.radius;
             t.predicted.y += t.expectedDirection.y * 0.3 * t.radius;
+        }
+        if (t.unseen > 0) {
+            // Gone past the frame's edge, it can only come back through that edge: it is
+            // looked for there, not where its fading motion would carry it out of view.
+            t.predicted = nearFrame(t.predicted, t.radius);
         }
         // Search window: from the current position, the motion either way (a reversal
         // lands up to one frame's motion behind) plus the blob and a margin (§4.2, §6.1).

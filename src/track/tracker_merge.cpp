@@ -27,8 +27,15 @@ void Tracker::Impl::measureGroup(int j) {
                             sameShapeScaled(t.last, b, int(std::min<int64_t>(frameIndex - t.last.frame, 3)));
         // Seen only cut by the frame's edge so far (then its outline is no better than the
         // blob's centroid): its size is not known, the blob grows as it comes into view (as
-        // fast as it moves), and when first whole, that is its size.
-        const bool entering = !inside && !t.outlineWhole && ratio > 1.0 && ratio <= config.mergeAreaRatio;
+        // fast as it moves: by its motion across the edge times its extent along it, which
+        // for a sliver is many times its area; any growth while its motion is not known
+        // yet), and when first whole, that is its size.
+        const bool cutX = b.bbox.x <= 0 || b.bbox.right() >= config.width;
+        const bool cutY = b.bbox.y <= 0 || b.bbox.bottom() >= config.height;
+        const double comingIn = t.history.size() < 3 ? 1e300
+                                : (cutX ? (t.reach.x + 2) * b.bbox.height : 0) + (cutY ? (t.reach.y + 2) * b.bbox.width : 0);
+        const bool entering = !t.outlineWhole && t.sizeKnown && ratio >= config.partialAreaRatio &&
+                              double(b.area) <= std::max(config.mergeAreaRatio * t.area, t.area + comingIn);
         const bool sized = expectedSize || scaled || entering;
         if (!t.sizeKnown) t.area = double(b.area);
         // Smaller but showing its whole outline (moving away from the camera): alone.
@@ -47,8 +54,9 @@ void Tracker::Impl::measureGroup(int j) {
             if (config.threeCentroid) p = threeCentroid(previous, mask, b.cls, b.bbox);
             accept(t, p, 1.0f, false);
             t.area += 0.3 * (double(b.area) - t.area);
-            if (scaled) {
-                // The size has changed: the lagging average would call the next frame a merge.
+            if (scaled || !t.outlineWhole) {
+                // The size has changed (or is not known: seen only cut by the edge so far):
+                // the lagging average would call the next frame a merge.
                 t.area = double(b.area);
                 t.boxWidth = 0;
             }
@@ -185,6 +193,22 @@ void Tracker::Impl::measureGroup(int j) {
                                0.5 * std::min(t.radius, targets[size_t(members[p])].radius))
                 stackedOn[a] = int(p);
     }
+    // Two of one size found in one blob nearly on top of each other: their outlines fit
+    // either position about equally (each explains one side of the union), so the first
+    // found may take the other's place and leave its own to it. When each was found
+    // nearer the other's prediction than its own, the positions are exchanged back (not
+    // for collapsed ones: after a stack the cross / oppose rule says whose side is whose).
+    auto distance = [](Point2 p, Point2 q) { return std::hypot(p.x - q.x, p.y - q.y); };
+    for (size_t a = 0; a < n; ++a)
+        for (size_t c = a + 1; c < n; ++c) {
+            const TargetTrack& s = targets[size_t(members[a])];
+            const TargetTrack& u = targets[size_t(members[c])];
+            if (!done[a] || !done[c] || s.collapsed || u.collapsed) continue;
+            if (std::abs(s.radius - u.radius) > 0.15 * std::max(s.radius, u.radius)) continue;
+            if (distance(match[a].centre, u.predicted) < distance(match[a].centre, s.predicted) &&
+                distance(match[c].centre, s.predicted) < distance(match[c].centre, u.predicted))
+                std::swap(match[a], match[c]);
+        }
     if (config.crossOppose) {
         for (size_t a = 0; a < n; ++a) {
             if (stackedOn[a] < 0) continue;
@@ -322,6 +346,7 @@ bool Tracker::Impl::findSliver(TargetTrack& t, Point2 from, size_t n, Point2& at
 // and whether it kept its speed (cross: it will come out beyond) or was slowing down
 // (oppose: it will turn back). Called before this frame's position is added.
 void Tracker::Impl::collapse(TargetTrack& t) {
+    constexpr double kStillSpeed = 0.5;  // pixels per frame
     if (t.collapsed) return;
     // The newest estimate, taken as the targets were closing in on one coordinate, is
     // the least reliable: the test and the direction use the frames before it.
@@ -332,7 +357,9 @@ void Tracker::Impl::collapse(TargetTrack& t) {
     t.collapsed = true;
     t.stackedWith = 0;
     t.collapsedAt = t.pos;
-    t.expectedDirection = speed > 1e-6 ? Point2{sign * avg.x / speed, sign * avg.y / speed} : Point2{};
+    // Standing still (its centroid's jitter, well under a pixel a frame, is no motion):
+    // expected on neither side, not nudged a third of its radius the jitter's way.
+    t.expectedDirection = speed > kStillSpeed ? Point2{sign * avg.x / speed, sign * avg.y / speed} : Point2{};
 }
 
 }  // namespace st::track

@@ -430,6 +430,98 @@ TEST(Reacquisition, LostTargetIsFoundAgainWithinThreeFramesAtABoundedScanRate) {
     EXPECT_GE(tracker.stats().fullFrameScans, 8u);
 }
 
+TEST(FrameEdge, TargetEnteringPastTheEdgeIsMeasuredAloneOnceWhole) {
+    // Clicked on the sliver of a disc (r 12) showing at the left edge, it moves in at
+    // 3 px/frame: the blob grows by far more than the merge ratio a frame at first.
+    // Once whole it is measured alone at its centroid, its size that of the whole disc
+    // (not the first sliver's, which makes every later blob a "merge" found off-centre
+    // by the sliver's outline).
+    TrackerConfig c = discConfig(320, 240, 1);
+    Tracker tracker(c);
+    auto disc = [](int f) { return Disc{-8.0 + 3 * f, 120 + 0.5 * f, 12}; };
+    tracker.initialiseAt(0, {1, disc(0).y});
+    Image image(320, 240, PixelFormat::kRgb24);
+    int whole = 0, measuredAlone = 0;
+    double worst = 0;
+    for (int f = 0; f < 30; ++f) {
+        drawDiscs(image, {disc(f)});
+        const Observation o = tracker.update(image.view())[0];
+        ASSERT_NE(o.state, TargetState::kLost) << f;
+        if (disc(f).x - disc(f).r < 1) continue;
+        ++whole;
+        measuredAlone += o.state == TargetState::kTracked && !o.merged;
+        worst = std::max(worst, std::hypot(o.position.x - disc(f).x, o.position.y - disc(f).y));
+    }
+    EXPECT_EQ(measuredAlone, whole);
+    EXPECT_LT(worst, 0.5);
+}
+
+TEST(FrameEdge, TargetLeavingPastTheEdgeIsFoundWhereItComesBack) {
+    // A disc (r 12) swings out past the left edge at up to 30 px/frame, is out of view
+    // for a few frames and comes back the way it went. Unseen, it is looked for at the
+    // edge it left by, not where its fading motion carries the prediction (100 px out of
+    // view, beyond any window), so it is found as it comes back, without being lost and
+    // without whole-frame scans.
+    TrackerConfig c = discConfig(320, 240, 1);
+    Tracker tracker(c);
+    auto x = [](int f) { return 60 - 95 * std::sin(M_PI * f / 24.0); };  // out of view f 7..17
+    tracker.initialiseAt(0, {x(0), 120});
+    Image image(320, 240, PixelFormat::kRgb24);
+    int back = -1;
+    for (int f = 0; f < 30; ++f) {
+        drawDiscs(image, {{x(f), 120, 12}});
+        const Observation o = tracker.update(image.view())[0];
+        ASSERT_NE(o.state, TargetState::kLost) << f;
+        if (f > 12 && back < 0 && x(f) >= 12 && o.state == TargetState::kTracked &&
+            std::hypot(o.position.x - x(f), o.position.y - 120) < 1)
+            back = f;
+    }
+    EXPECT_GE(back, 0);
+    EXPECT_LE(back, 20);  // whole again from frame 20
+    EXPECT_EQ(tracker.stats().fullFrameScans, 0u);
+}
+
+// An equal disc (r 15) passes in front of one standing still, 5 px/frame, the centres
+// at closest 0 or 1 px apart; the worst error of each over the pass.
+struct LookAlikePass {
+    double still = 0, moving = 0;
+};
+LookAlikePass passOverStill(double dy, double phase) {
+    Tracker tracker(discConfig(320, 240, 2));
+    const Disc still{160.3, 120.2, 15};
+    auto moving = [&](int f) { return Disc{230 + phase - 5.0 * f, 120 + dy + 0.3 * f, 15}; };
+    tracker.initialiseAt(0, {still.x, still.y});
+    tracker.initialiseAt(1, {moving(0).x, moving(0).y});
+    Image image(320, 240, PixelFormat::kRgb24);
+    LookAlikePass r;
+    for (int f = 0; f < 30; ++f) {
+        drawDiscs(image, {still, moving(f)});
+        const auto obs = tracker.update(image.view());
+        r.still = std::max(r.still, std::hypot(obs[0].position.x - still.x, obs[0].position.y - still.y));
+        r.moving = std::max(r.moving, std::hypot(obs[1].position.x - moving(f).x, obs[1].position.y - moving(f).y));
+    }
+    return r;
+}
+
+TEST(LookAlikes, FoundOnEachOthersPredictionTheyAreGivenBack) {
+    // Nearly on top of each other, either outline fits either place about as well: the
+    // first found took the still one's place, the still one was found on the moving
+    // one's, and each went on from there (75 px apart at the end) until the positions
+    // found were given to the one each is nearer the prediction of.
+    const LookAlikePass r = passOverStill(0, 0.5);
+    EXPECT_LT(r.still, 3.0);  // 1.8 measured, where they all but coincide
+    EXPECT_LT(r.moving, 5.0);  // 3.7
+}
+
+TEST(LookAlikes, StackedOnAStillTargetItsJitterIsNoDirection) {
+    // Stacked, both are nudged the way each was going; the still one's centroid jitter
+    // (hundredths of a pixel) read as a direction pushed it a third of its radius
+    // towards the moving one, which it then followed (75 px off at the end).
+    const LookAlikePass r = passOverStill(-1, 0.7);
+    EXPECT_LT(r.still, 1.0);  // 0.2 measured
+    EXPECT_LT(r.moving, 2.0);  // 0.9
+}
+
 TrackerConfig tposeConfig() {
     TrackerConfig c = discConfig(320, 240, 0);
     const BodyPart parts[] = {BodyPart::kHead, BodyPart::kLeftHand, BodyPart::kRightHand, BodyPart::kLeftFoot,
