@@ -73,6 +73,12 @@ struct TrackerConfig {
     bool shadingEdges = true;
     double shadingContrast = 0.04;
     double minShadingSupport = 0.3;
+    // The pull towards the prediction when matching on those steps (per pixel^2 of shift,
+    // against the truncated distance of each edge pixel; 0.05 on the mask's edges): the
+    // others' own shading stays among the steps, and the hidden target's motion going in
+    // weighs more there (tpose_hands_cross_face, right camera: 1 swap at 0.05; 0.2-0.5
+    // are worse, 0.7-3 alike).
+    double shadingPull = 1.0;
     // The three-centroid average (paper 1 §4) as the isolated target's value instead of
     // the blob's centroid. It leads a moving target by about pi r / 12 (docs/TRACKING.md).
     bool threeCentroid = false;

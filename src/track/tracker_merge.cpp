@@ -8,6 +8,10 @@
 
 namespace st::track {
 
+namespace {
+constexpr double kOutlinePull = 0.05;  // matchOutline's default: a weak pull towards the prediction
+}  // namespace
+
 void Tracker::Impl::measureGroup(int j) {
     const Blob& b = blobs[size_t(j)];
     if (members.size() == 1) {
@@ -107,14 +111,14 @@ void Tracker::Impl::measureGroup(int j) {
         // (at least `minSupport`) is found and takes the edge pixels its outline explains.
         std::array<uint8_t, Associator::kMaxClusterTargets> eligible;
         eligible.fill(1);
-        auto explainAway = [&](double minSupport, bool rematchFirst) {
+        auto explainAway = [&](double minSupport, bool rematchFirst, double pull) {
             for (size_t round = 0; round < n; ++round) {
                 int pick = -1;
                 for (size_t a = 0; a < n; ++a) {
                     if (done[a] || !eligible[a] || !targets[size_t(members[a])].outline.valid()) continue;
                     if (round > 0 || rematchFirst)
                         match[a] = matchOutline(targets[size_t(members[a])].outline, remaining,
-                                                targets[size_t(members[a])].predicted, rangeOf(targets[size_t(members[a])]));
+                                                targets[size_t(members[a])].predicted, rangeOf(targets[size_t(members[a])]), pull);
                     own[a] = match[a].support;
                     if (pick < 0 || own[a] > own[size_t(pick)]) pick = int(a);
                 }
@@ -126,7 +130,7 @@ void Tracker::Impl::measureGroup(int j) {
                 std::erase_if(remaining, [&](const EdgePoint& e) { return o.distance(e.x, e.y, dx, dy) <= 1.5f; });
             }
         };
-        explainAway(config.minOwnSupport, false);
+        explainAway(config.minOwnSupport, false, kOutlinePull);
         // Only a target smaller than one found (a hand on the face) is looked for on
         // shading: targets of one size stacked are the cross / oppose rule's, and a box's
         // faces shade differently inside its own outline.
@@ -161,7 +165,10 @@ void Tracker::Impl::measureGroup(int j) {
                 return false;
             });
             remaining.insert(remaining.end(), scratch.begin(), scratch.end());
-            explainAway(config.minShadingSupport, true);
+            // Shading steps are weaker evidence than the mask's edges (the others' own
+            // shading inside their outline stays among them): the hidden target's motion
+            // going in, measured a frame or two before, weighs more there.
+            explainAway(config.minShadingSupport, true, config.shadingPull);
         }
         for (size_t a = 0; a < n; ++a)
             if (!done[a]) own[a] = 0;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "vision/classifier.h"
 #include "vision/hsv.h"
@@ -217,7 +219,14 @@ std::vector<TeachResult> teachFromClicks(const ImageView& image,
                                          std::span<const std::pair<int, int>> clicks,
                                          std::span<const Rgb> scene, const TeachOptions& o) {
     std::vector<std::vector<Rgb>> samples;
-    for (auto [x, y] : clicks) samples.push_back(samplesAround(image, x, y, clickRadius(image, x, y, o)));
+    for (auto [x, y] : clicks) {
+        // A click off the image has no samples: a model taught from none matches nothing.
+        if (x < 0 || y < 0 || x >= image.width || y >= image.height)
+            throw std::invalid_argument("teach: click (" + std::to_string(x) + ", " + std::to_string(y) +
+                                        ") is outside the " + std::to_string(image.width) + "x" +
+                                        std::to_string(image.height) + " image");
+        samples.push_back(samplesAround(image, x, y, clickRadius(image, x, y, o)));
+    }
     std::vector<TeachResult> out;
     for (size_t i = 0; i < clicks.size(); ++i) {
         std::vector<Rgb> background(scene.begin(), scene.end());

@@ -1,5 +1,5 @@
 // The tracker and the naive nearest-blob baseline side by side on the renderer's
-// crossing / overlap / occlusion / fast-motion scenarios (left camera, colours taught
+// crossing / overlap / occlusion / fast-motion scenarios (both cameras, colours taught
 // from clicks on the first frame). Prints the comparison table of docs/TRACKING.md.
 //
 // What is asserted: on every scenario the tracker has no more identity swaps and
@@ -23,45 +23,50 @@ constexpr int kFloorSwaps = 0, kFloorReacquisition = 3;
 
 struct Expect {
     const char* scenario;
-    // Each the floor where it holds, else a regression guard a little below the measured
-    // level (docs/TRACKING.md gives the cause per scenario).
-    double minCoverage;
+    // Per camera (left, right): the floor where it holds, else a regression guard a
+    // little below the measured level (docs/TRACKING.md gives the cause per scenario).
+    double minCoverage[2];
     int maxSwaps;
     int maxReacquisition;
 };
 
 // Measured 2026-12-15 (docs/TRACKING.md).
 constexpr Expect kScenarios[] = {
-    {"hands_clap_cross", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
-    {"gripper_distractors", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
-    {"occluder_pass", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
-    {"tpose_hands_cross_face", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
-    {"three_merge", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
-    {"illumination_half", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
-    {"hand_over_face", kFloorCoverage, kFloorSwaps, kFloorReacquisition},
-    {"feet_stepping", 0.96, kFloorSwaps, kFloorReacquisition},
+    {"hands_clap_cross", {kFloorCoverage, kFloorCoverage}, kFloorSwaps, kFloorReacquisition},
+    {"gripper_distractors", {kFloorCoverage, kFloorCoverage}, kFloorSwaps, kFloorReacquisition},
+    {"occluder_pass", {kFloorCoverage, kFloorCoverage}, kFloorSwaps, kFloorReacquisition},
+    {"tpose_hands_cross_face", {kFloorCoverage, kFloorCoverage}, kFloorSwaps, kFloorReacquisition},
+    {"three_merge", {kFloorCoverage, kFloorCoverage}, kFloorSwaps, kFloorReacquisition},
+    {"illumination_half", {kFloorCoverage, kFloorCoverage}, kFloorSwaps, kFloorReacquisition},
+    {"hand_over_face", {kFloorCoverage, kFloorCoverage}, kFloorSwaps, kFloorReacquisition},
+    {"feet_stepping", {0.96, 0.955}, kFloorSwaps, kFloorReacquisition},
 };
 
 TEST(ScenarioAccuracy, TrackerAgainstNaiveBaseline) {
+    // Both cameras: the stereo stage triangulates a target only where both follow it.
     std::string table =
-        "| scenario | tracker: frames all within 2 px | swaps | frames lost | worst re-acq. | naive: within 2 px | "
-        "swaps |\n|---|---|---|---|---|---|---|\n";
+        "| scenario | camera | tracker: frames all within 2 px | swaps | frames lost | worst re-acq. | naive: within 2 px | "
+        "swaps |\n|---|---|---|---|---|---|---|---|\n";
+    RunOptions both;
+    both.cameras = 2;
     for (const Expect& e : kScenarios) {
-        const ScenarioRun run = runScenario(e.scenario);
-        ASSERT_EQ(run.cameras.size(), 1u);
-        const CameraRun& c = run.cameras[0];
+        const ScenarioRun run = runScenario(e.scenario, both);
+        ASSERT_EQ(run.cameras.size(), 2u);
         std::printf("%s", describe(run).c_str());
-        char row[256];
-        std::snprintf(row, sizeof row, "| %s | %.1f %% | %d | %d | %d | %.1f %% | %d |\n", e.scenario,
-                      100 * c.tracker.coverage(), c.tracker.swaps, c.tracker.framesLost, c.tracker.worstReacquisition,
-                      100 * c.naive.coverage(), c.naive.swaps);
-        table += row;
-        EXPECT_GT(c.tracker.coverage(), c.naive.coverage()) << e.scenario;
-        EXPECT_LE(c.tracker.swaps, c.naive.swaps) << e.scenario;
-        EXPECT_GE(c.tracker.coverage(), e.minCoverage) << e.scenario;
-        EXPECT_LE(c.tracker.swaps, e.maxSwaps) << e.scenario;
-        EXPECT_LE(c.tracker.worstReacquisition, e.maxReacquisition) << e.scenario;
-        EXPECT_LE(c.maxWindowArea, 640 * 480 / 16) << e.scenario;
+        for (int cam = 0; cam < 2; ++cam) {
+            const CameraRun& c = run.cameras[size_t(cam)];
+            char row[256];
+            std::snprintf(row, sizeof row, "| %s | %s | %.1f %% | %d | %d | %d | %.1f %% | %d |\n", e.scenario,
+                          cam == 0 ? "left" : "right", 100 * c.tracker.coverage(), c.tracker.swaps,
+                          c.tracker.framesLost, c.tracker.worstReacquisition, 100 * c.naive.coverage(), c.naive.swaps);
+            table += row;
+            EXPECT_GT(c.tracker.coverage(), c.naive.coverage()) << e.scenario << " cam " << cam;
+            EXPECT_LE(c.tracker.swaps, c.naive.swaps) << e.scenario << " cam " << cam;
+            EXPECT_GE(c.tracker.coverage(), e.minCoverage[cam]) << e.scenario << " cam " << cam;
+            EXPECT_LE(c.tracker.swaps, e.maxSwaps) << e.scenario << " cam " << cam;
+            EXPECT_LE(c.tracker.worstReacquisition, e.maxReacquisition) << e.scenario << " cam " << cam;
+            EXPECT_LE(c.maxWindowArea, 640 * 480 / 16) << e.scenario << " cam " << cam;
+        }
     }
     std::printf("\n%s", table.c_str());
 }
@@ -80,6 +85,22 @@ TEST(ScenarioAccuracy, FeetHiddenByALegAndTheOtherFootArePlacedByTheirSlivers) {
     const double b = runScenario("feet_stepping", without).cameras[0].tracker.coverage();
     std::printf("feet_stepping: %.1f %% with the sliver first, %.1f %% without\n", 100 * a, 100 * b);
     EXPECT_GE(a - b, 0.015);
+}
+
+TEST(ScenarioAccuracy, HandOverTheFaceOnShadingIsHeldToItsMotionGoingIn) {
+    // Right camera, the right hand over the face (frame 110): the head explains all the
+    // mask's edges, so the hand is matched on steps in shading, where the head's own
+    // shading and the hand's shadow lie below it. With the weak pull of the mask's edges
+    // (0.05) the match lands 6.9 px off a prediction 0.6 px right and the hand stays on
+    // the head: a swap (asserted absent, with the default pull, in the test above).
+    RunOptions weak;
+    weak.cameras = 2;
+    weak.naive = false;
+    weak.base.shadingPull = 0.05;
+    const ScenarioRun run = runScenario("tpose_hands_cross_face", weak);
+    std::printf("tpose_hands_cross_face, shading pull 0.05: right camera %.1f %%, %d swaps\n",
+                100 * run.cameras[1].tracker.coverage(), run.cameras[1].tracker.swaps);
+    EXPECT_GE(run.cameras[1].tracker.swaps, 1);
 }
 
 TEST(ScenarioAccuracy, FastSwingsAreFollowedInSmallWindows) {

@@ -115,6 +115,19 @@ TEST(Segmenter, RejectsBadConfiguration) {
     EXPECT_THROW(Segmenter{c}, std::invalid_argument);
 }
 
+TEST(Teach, AClickOffTheImageIsRefusedByItsPosition) {
+    const test::Scene s = discScene(256, 128, kDiscs);
+    const Image img = test::encode(s, PixelFormat::kRgb24);
+    const std::pair<int, int> clicks[] = {{40, 30}, {-6, 35}};
+    try {
+        (void)teachFromClicks(img.view(), clicks);
+        FAIL() << "taught from a click off the image";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("(-6, 35)"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("256x128"), std::string::npos) << e.what();
+    }
+}
+
 TEST(Teach, OneClickPerColourSeparatesTheDiscs) {
     const test::Scene s = discScene(256, 128, kDiscs);
     const Image img = test::encode(s, PixelFormat::kRgb24);
