@@ -186,7 +186,7 @@ TEST(StereoAccuracy, TrackedTargetsWithinOnePercentOfDistance) {
     }, /*everyDepth=*/true);
     std::printf("  %llu of 540 target-frames measured alone by the tracker\n", (unsigned long long)tracked);
     EXPECT_GT(tracker[0].stats().windowPixels, 0u);
-    EXPECT_GE(tracked, 430u);  // of 2 x 3 x 90 target-frames; measured 450
+    EXPECT_GE(tracked, 500u);  // of 2 x 3 x 90 target-frames; measured 519
 }
 
 }  // namespace
