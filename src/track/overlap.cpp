@@ -240,6 +240,10 @@ void OutlineTemplate::build(const FrameMask& mask, int cls, const Rect& blobBox,
                             std::vector<EdgePoint>& scratch) {
     scratch.clear();
     collectEdges(mask, cls, inflate(blobBox, 1), scratch);
+    buildFromEdges(scratch, blobBox, centre);
+}
+
+void OutlineTemplate::buildFromEdges(std::span<const EdgePoint> scratch, const Rect& blobBox, Point2 centre) {
     const int t = int(std::ceil(kTruncation));
     box_ = inflate(blobBox, t + 1);
     centre_ = centre;

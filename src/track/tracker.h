@@ -101,6 +101,12 @@ struct TrackerConfig {
     // difference of their radii of that one's (equal: on it), where its path may run out
     // of (off: the path wherever it goes; tests only).
     bool hiddenInside = true;
+    // Inside a merge, a target whose outline is matched at least this well (all but a
+    // little of it shows: the one in front) takes the edge pixels that outline explains
+    // as its outline from then on, so that it follows a change of shape while merged (a
+    // foot receding and turning as it steps back over the other); above 1: its outline
+    // stays the one it had when last alone (tests only).
+    double outlineUpdateSupport = 0.95;
     // A hidden target showing a sliver of its own outline is placed by the sliver
     // before the hold above, and not moved into the blob's box: a part of it shows, so
     // it is not wholly behind the others (off: held, then the sliver looked for near the

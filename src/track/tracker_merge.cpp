@@ -2,6 +2,7 @@
 // target found by its outline with boundary elimination, stacked targets and the
 // cross / oppose rule, hidden ones carried on their own path.
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 
 #include "track/tracker_impl.h"
@@ -245,6 +246,25 @@ void Tracker::Impl::measureGroup(int j) {
     for (size_t a = 0; a < n; ++a) {
         TargetTrack& t = targets[size_t(members[a])];
         if (t.outline.valid() && done[a] && n > 1) {
+            bool othersHidden = true;
+            for (size_t o = 0; o < n; ++o) othersHidden &= o == a || !done[o];
+            if (match[a].support >= config.outlineUpdateSupport && t.outlineWhole && othersHidden) {
+                // Nearly all of its outline shows: the edges it explains are its outline
+                // now (a box's width changes by a pixel a frame as it recedes and turns).
+                const OutlineTemplate& o = t.outline;
+                const int dx = int(std::lround(match[a].centre.x - o.centre().x));
+                const int dy = int(std::lround(match[a].centre.y - o.centre().y));
+                scratch.clear();
+                int x0 = INT16_MAX, y0 = INT16_MAX, x1 = INT16_MIN, y1 = INT16_MIN;
+                for (const EdgePoint& e : edges)
+                    if (o.distance(e.x, e.y, dx, dy) <= 1.5f) {
+                        scratch.push_back(e);
+                        x0 = std::min<int>(x0, e.x), y0 = std::min<int>(y0, e.y);
+                        x1 = std::max<int>(x1, e.x), y1 = std::max<int>(y1, e.y);
+                    }
+                if (!scratch.empty() && double(scratch.size()) <= 1.1 * o.edgeCount())
+                    t.outline.buildFromEdges(scratch, Rect{x0, y0, x1 - x0 + 1, y1 - y0 + 1}, match[a].centre);
+            }
             accept(t, match[a].centre, float(0.4 + 0.5 * match[a].support), true);
         } else if (t.outline.valid() && n == 1 && own[a] >= config.minOwnSupport) {
             accept(t, match[a].centre, float(0.4 + 0.5 * match[a].support), true);

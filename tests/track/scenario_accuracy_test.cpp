@@ -39,7 +39,7 @@ constexpr Expect kScenarios[] = {
     {"three_merge", {kFloorCoverage, kFloorCoverage}, kFloorSwaps, kFloorReacquisition},
     {"illumination_half", {kFloorCoverage, kFloorCoverage}, kFloorSwaps, kFloorReacquisition},
     {"hand_over_face", {kFloorCoverage, kFloorCoverage}, kFloorSwaps, kFloorReacquisition},
-    {"feet_stepping", {0.96, 0.955}, kFloorSwaps, kFloorReacquisition},
+    {"feet_stepping", {kFloorCoverage, 0.955}, kFloorSwaps, kFloorReacquisition},
 };
 
 TEST(ScenarioAccuracy, TrackerAgainstNaiveBaseline) {
@@ -71,20 +71,29 @@ TEST(ScenarioAccuracy, TrackerAgainstNaiveBaseline) {
     std::printf("\n%s", table.c_str());
 }
 
-TEST(ScenarioAccuracy, FeetHiddenByALegAndTheOtherFootArePlacedByTheirSlivers) {
-    // The right foot passing behind the standing left one, its own leg and the left foot
-    // hiding all but a sliver of it (frames 160, 187): placed by the sliver before being
-    // held on the left foot's centre, it stays within 2 px; held first, 8.6 px off.
-    // Measured: 97.0 % of frames all within 2 px with the rule, 94.5 % without.
-    RunOptions without;
-    without.naive = false;
-    without.base.sliverFirst = false;
-    RunOptions with = without;
-    with.base.sliverFirst = true;
-    const double a = runScenario("feet_stepping", with).cameras[0].tracker.coverage();
-    const double b = runScenario("feet_stepping", without).cameras[0].tracker.coverage();
-    std::printf("feet_stepping: %.1f %% with the sliver first, %.1f %% without\n", 100 * a, 100 * b);
-    EXPECT_GE(a - b, 0.015);
+TEST(ScenarioAccuracy, FeetAreFollowedByTheirSliversAndTheirChangingOutlines) {
+    // Two rules measured on the rendered feet, each switched off in turn (left camera):
+    // - The right foot passing behind the standing left one, its own leg and the left foot
+    //   hiding all but a sliver of it (frames 160, 187): placed by the sliver before being
+    //   held on the left foot's centre, it stays within 2 px; held first, 8.6 px off.
+    // - The left foot stepping back over the right one recedes and turns, 34 -> 28 px wide
+    //   in 8 frames: its outline follows while all of it shows in the merge (131-134),
+    //   so that it is not placed by its wider outline of frame 130, 2-2.7 px off (136, 137).
+    // Measured: 98.0 % of frames all within 2 px with both, 95.5 % without the sliver
+    // rule, 97.0 % without the outline update.
+    RunOptions base;
+    base.naive = false;
+    RunOptions noSliver = base, noUpdate = base;
+    noSliver.base.sliverFirst = false;
+    noUpdate.base.outlineUpdateSupport = 2;
+    const double all = runScenario("feet_stepping", base).cameras[0].tracker.coverage();
+    const double a = runScenario("feet_stepping", noSliver).cameras[0].tracker.coverage();
+    const double b = runScenario("feet_stepping", noUpdate).cameras[0].tracker.coverage();
+    std::printf("feet_stepping: %.1f %% with both rules, %.1f %% without the sliver first, %.1f %% without the "
+                "outline update\n",
+                100 * all, 100 * a, 100 * b);
+    EXPECT_GE(all - a, 0.015);
+    EXPECT_GE(all - b, 0.0075);
 }
 
 TEST(ScenarioAccuracy, HandOverTheFaceOnShadingIsHeldToItsMotionGoingIn) {
