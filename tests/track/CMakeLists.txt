@@ -9,7 +9,7 @@ target_link_libraries(track_scenario_report PRIVATE track_scenario_harness stere
 st_add_test(track_unit_test SOURCES rules_test.cpp tracker_test.cpp hidden_test.cpp
             DEPS st::track LABELS unit)
 
-# The renderer's scenarios, tracker against the naive baseline (about 18 s of CPU:
-# rendering the left view dominates).
+# The renderer's scenarios, both cameras, tracker against the naive baseline (about 70 s of CPU:
+# rendering dominates).
 st_add_test(track_accuracy_test SOURCES scenario_accuracy_test.cpp
             DEPS track_scenario_harness LABELS accuracy TIMEOUT 600)
