@@ -346,7 +346,8 @@ Tracker::Impl::HiddenPlace Tracker::Impl::hiddenPosition(TargetTrack& t, Point2 
         if (reach < 1.0) p = c;
         else if (d > reach) p = {c.x + (p.x - c.x) * reach / d, c.y + (p.y - c.y) * reach / d};
     }
-    if (findSliver(t, p, n, found)) return {found, true};
+    // Near where it is held (where its path is, it was looked for above).
+    if ((t.heldBehind || !config.sliverFirst) && findSliver(t, p, n, found)) return {found, true};
     return {p, false};
 }
 
