@@ -215,25 +215,37 @@ TeachResult teachFromClick(const ImageView& image, int x, int y, std::span<const
     return teachFromSamples(target, background, o);
 }
 
+std::vector<ClickTeaching> teachFromClicksWithSamples(const ImageView& image,
+                                                      std::span<const std::pair<int, int>> clicks,
+                                                      std::span<const Rgb> scene, const TeachOptions& o,
+                                                      std::span<const std::string> names) {
+    std::vector<ClickTeaching> out(clicks.size());
+    for (size_t i = 0; i < clicks.size(); ++i) {
+        const auto [x, y] = clicks[i];
+        // A click off the image has no samples: a model taught from none matches nothing.
+        if (x < 0 || y < 0 || x >= image.width || y >= image.height)
+            throw std::invalid_argument((i < names.size() ? names[i] : std::string("teach")) + ": click (" +
+                                        std::to_string(x) + ", " + std::to_string(y) + ") is outside the " +
+                                        std::to_string(image.width) + "x" + std::to_string(image.height) +
+                                        " image");
+        out[i].samples = samplesAround(image, x, y, clickRadius(image, x, y, o));
+    }
+    for (size_t i = 0; i < clicks.size(); ++i) {
+        ClickTeaching& c = out[i];
+        c.background.assign(scene.begin(), scene.end());
+        for (size_t j = 0; j < clicks.size(); ++j)
+            if (j != i) c.background.insert(c.background.end(), out[j].samples.begin(), out[j].samples.end());
+        c.taught = teachFromSamples(c.samples, c.background, o);
+    }
+    return out;
+}
+
 std::vector<TeachResult> teachFromClicks(const ImageView& image,
                                          std::span<const std::pair<int, int>> clicks,
                                          std::span<const Rgb> scene, const TeachOptions& o) {
-    std::vector<std::vector<Rgb>> samples;
-    for (auto [x, y] : clicks) {
-        // A click off the image has no samples: a model taught from none matches nothing.
-        if (x < 0 || y < 0 || x >= image.width || y >= image.height)
-            throw std::invalid_argument("teach: click (" + std::to_string(x) + ", " + std::to_string(y) +
-                                        ") is outside the " + std::to_string(image.width) + "x" +
-                                        std::to_string(image.height) + " image");
-        samples.push_back(samplesAround(image, x, y, clickRadius(image, x, y, o)));
-    }
     std::vector<TeachResult> out;
-    for (size_t i = 0; i < clicks.size(); ++i) {
-        std::vector<Rgb> background(scene.begin(), scene.end());
-        for (size_t j = 0; j < clicks.size(); ++j)
-            if (j != i) background.insert(background.end(), samples[j].begin(), samples[j].end());
-        out.push_back(teachFromSamples(samples[i], background, o));
-    }
+    for (const ClickTeaching& c : teachFromClicksWithSamples(image, clicks, scene, o))
+        out.push_back(c.taught);
     return out;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/image.h"
@@ -63,5 +64,21 @@ std::vector<TeachResult> teachFromClicks(const ImageView& image,
                                          std::span<const std::pair<int, int>> clicks,
                                          std::span<const Rgb> scene = {},
                                          const TeachOptions& options = {});
+
+// A click's model with what it was taught from, for a caller that judges the model on
+// the same samples again (`stereotrack teach` picks the configured RGB tolerance so).
+struct ClickTeaching {
+    TeachResult taught;
+    std::vector<Rgb> samples;     // the click's square
+    std::vector<Rgb> background;  // `scene` and the other clicks' samples
+};
+
+// teachFromClicks keeping each click's samples. `names` (one per click, optional) start
+// the error for a click off the image in place of "teach", so that it says which target.
+std::vector<ClickTeaching> teachFromClicksWithSamples(const ImageView& image,
+                                                      std::span<const std::pair<int, int>> clicks,
+                                                      std::span<const Rgb> scene = {},
+                                                      const TeachOptions& options = {},
+                                                      std::span<const std::string> names = {});
 
 }  // namespace st
