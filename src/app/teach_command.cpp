@@ -1,7 +1,8 @@
 #include "app/teach_command.h"
 
 #include <cstdio>
-#include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "app/taught_colour.h"
 #include "vision/segmenter.h"
@@ -9,27 +10,20 @@
 namespace st {
 
 std::vector<TaughtTarget> teachTargets(const ImageView& image, std::span<const TeachClick> clicks) {
-    for (const TeachClick& c : clicks)
-        if (c.x < 0 || c.y < 0 || c.x >= image.width || c.y >= image.height)
-            throw std::invalid_argument(c.name + ": click (" + std::to_string(c.x) + ", " + std::to_string(c.y) +
-                                        ") is outside the " + std::to_string(image.width) + "x" +
-                                        std::to_string(image.height) + " image");
-    // As teachFromClicks does it, with each click's samples kept: the configuration's
-    // RGB tolerance is chosen from them.
-    const TeachOptions options;
-    std::vector<std::vector<Rgb>> samples;
-    for (const TeachClick& c : clicks)
-        samples.push_back(samplesAround(image, c.x, c.y, clickRadius(image, c.x, c.y, options)));
-
+    std::vector<std::pair<int, int>> positions;
+    std::vector<std::string> names;
+    for (const TeachClick& c : clicks) {
+        positions.emplace_back(c.x, c.y);
+        names.push_back(c.name);
+    }
+    // Each click's samples are kept: the configuration's RGB tolerance is chosen from them.
+    const std::vector<ClickTeaching> taught = teachFromClicksWithSamples(image, positions, {}, {}, names);
     std::vector<TaughtTarget> out;
     for (size_t i = 0; i < clicks.size(); ++i) {
-        std::vector<Rgb> background;
-        for (size_t j = 0; j < clicks.size(); ++j)
-            if (j != i) background.insert(background.end(), samples[j].begin(), samples[j].end());
         TaughtTarget t;
         t.click = clicks[i];
-        t.taught = teachFromSamples(samples[i], background, options);
-        t.colour = colourTeachOf(t.taught, samples[i], background);
+        t.taught = taught[i].taught;
+        t.colour = colourTeachOf(t.taught, taught[i].samples, taught[i].background);
         out.push_back(t);
     }
     SegmenterConfig sc;

@@ -141,7 +141,12 @@ TEST(Teach, EachClickedTargetGetsAModelThatFindsItAtTheClick) {
     ASSERT_EQ(config.targets.size(), 3u);
     EXPECT_EQ(config.targets[1].name, "green");
     // a click outside the image is refused, naming the target
-    EXPECT_THROW(teachTargets(img.view(), std::vector<TeachClick>{{"off", 160, 10}}), std::invalid_argument);
+    try {
+        (void)teachTargets(img.view(), std::vector<TeachClick>{{"green", 20, 10}, {"off", 160, 10}});
+        FAIL() << "taught from a click off the image";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("off: click (160, 10) is outside the"), std::string::npos) << e.what();
+    }
 }
 
 }  // namespace
