@@ -13,43 +13,11 @@ namespace st::track {
 namespace {
 
 using testing::Disc;
+using testing::disc;
 using testing::discConfig;
-using testing::kDiscColour;
-
-// Background grey, then each layer in order: discs of the target colour or grey props
-// (rectangles the colour of the background, as a leg of another colour would be to
-// the class mask).
-struct Prop {
-    int x0, y0, x1, y1;  // inclusive
-};
-struct Layer {
-    bool isDisc = true;
-    Disc disc;
-    Prop prop{};
-};
-
-void draw(Image& image, const std::vector<Layer>& layers) {
-    for (int y = 0; y < image.height(); ++y) {
-        uint8_t* row = image.mutableRow(y);
-        for (int x = 0; x < image.width(); ++x) {
-            Rgb c{110, 110, 110};
-            for (const Layer& l : layers) {
-                if (l.isDisc) {
-                    const Disc& d = l.disc;
-                    if ((x - d.x) * (x - d.x) + (y - d.y) * (y - d.y) <= d.r * d.r) c = kDiscColour;
-                } else if (x >= l.prop.x0 && x <= l.prop.x1 && y >= l.prop.y0 && y <= l.prop.y1) {
-                    c = {110, 110, 110};
-                }
-            }
-            row[3 * x] = c.r;
-            row[3 * x + 1] = c.g;
-            row[3 * x + 2] = c.b;
-        }
-    }
-}
-
-Layer disc(Disc d) { return {true, d, {}}; }
-Layer prop(Prop p) { return {false, {}, p}; }
+using testing::draw;
+using testing::Layer;
+using testing::prop;
 
 TEST(UnseenPath, TargetHiddenByAPropIsCarriedOnItsOwnPath) {
     // A target rising, braking and coming back down (a foot lifted and put down) is behind

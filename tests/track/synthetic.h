@@ -1,6 +1,7 @@
 #pragma once
-// Hand-drawn test frames for the tracker's unit tests: same-coloured discs on a grey
-// background, drawn back to front (a later disc hides an earlier one), no renderer.
+// Hand-drawn test frames for the tracker's unit tests: same-coloured discs and props
+// on a grey background, drawn back to front (a later one hides an earlier one), no
+// renderer.
 
 #include <cmath>
 #include <vector>
@@ -16,19 +17,47 @@ struct Disc {
 
 inline constexpr Rgb kDiscColour{210, 120, 80};
 
-inline void drawDiscs(Image& image, const std::vector<Disc>& discs) {
+inline constexpr Rgb kBackgroundColour{110, 110, 110};
+
+// A rectangle the colour of the background: to the class mask that is what a prop of
+// another colour (a leg over a foot, a board) is, so it hides what it covers.
+struct Prop {
+    int x0, y0, x1, y1;  // inclusive
+};
+
+struct Layer {
+    bool isDisc = true;
+    Disc disc;
+    Prop prop{};
+};
+
+inline Layer disc(Disc d) { return {true, d, {}}; }
+inline Layer prop(Prop p) { return {false, {}, p}; }
+
+inline void draw(Image& image, const std::vector<Layer>& layers) {
     for (int y = 0; y < image.height(); ++y) {
         uint8_t* row = image.mutableRow(y);
         for (int x = 0; x < image.width(); ++x) {
-            row[3 * x] = row[3 * x + 1] = row[3 * x + 2] = 110;
-            for (const Disc& d : discs)
-                if ((x - d.x) * (x - d.x) + (y - d.y) * (y - d.y) <= d.r * d.r) {
-                    row[3 * x] = kDiscColour.r;
-                    row[3 * x + 1] = kDiscColour.g;
-                    row[3 * x + 2] = kDiscColour.b;
+            Rgb c = kBackgroundColour;
+            for (const Layer& l : layers) {
+                if (l.isDisc) {
+                    const Disc& d = l.disc;
+                    if ((x - d.x) * (x - d.x) + (y - d.y) * (y - d.y) <= d.r * d.r) c = kDiscColour;
+                } else if (x >= l.prop.x0 && x <= l.prop.x1 && y >= l.prop.y0 && y <= l.prop.y1) {
+                    c = kBackgroundColour;
                 }
+            }
+            row[3 * x] = c.r;
+            row[3 * x + 1] = c.g;
+            row[3 * x + 2] = c.b;
         }
     }
+}
+
+inline void drawDiscs(Image& image, const std::vector<Disc>& discs) {
+    std::vector<Layer> layers;
+    for (const Disc& d : discs) layers.push_back(disc(d));
+    draw(image, layers);
 }
 
 // One colour class matching the discs; `targets` targets of it.

@@ -358,12 +358,10 @@ TEST(Hidden, TargetHiddenBesideAnotherKeepsItsPlace) {
         Image image(320, 240, PixelFormat::kRgb24);
         double worstHidden = 0, worstAfter = 0;
         for (int f = 0; f < 40; ++f) {
-            drawDiscs(image, {still, other(f)});
             const bool hidden = f >= 12 && f < 30;
-            if (hidden)  // the prop, background grey like the frame around the discs
-                for (int y = 84; y <= 116; ++y)
-                    for (int x = 84; x <= 116; ++x)
-                        for (int ch = 0; ch < 3; ++ch) image.mutableRow(y)[3 * x + ch] = 110;
+            std::vector<testing::Layer> layers{testing::disc(still), testing::disc(other(f))};
+            if (hidden) layers.push_back(testing::prop({84, 84, 116, 116}));
+            testing::draw(image, layers);
             const auto obs = tracker.update(image.view());
             const double e = std::hypot(obs[0].position.x - still.x, obs[0].position.y - still.y);
             if (hidden) worstHidden = std::max(worstHidden, e);
