@@ -57,7 +57,7 @@ void Tracker::Impl::unseen(TargetTrack& t) {
     // its path goes. predict() follows the path from the next frame on.
     if (config.unseenPath && config.hiddenPath && !t.hiddenPath.valid() && t.measured.size() > 0 &&
         frameIndex - t.measured.newest().frame <= 2) {
-        t.hiddenPath = fitPath(t.measured, config.pathFrames);
+        t.hiddenPath = pathOf(t);
         if (t.hiddenPath.valid()) t.pos = nearFrame(t.hiddenPath.at(frameIndex), t.radius);
     }
     t.history.push(t.pos);

@@ -112,6 +112,26 @@ struct TrackerConfig {
     // it is not wholly behind the others (off: held, then the sliver looked for near the
     // held position, and kept in the box; tests only).
     bool sliverFirst = true;
+    // A target hidden in a merge whose piece shows apart from it (a blob of its colour,
+    // smaller than it, that no target took, cut off by a leg) is placed by its outline
+    // matched on that piece (off: hidden in the merge; tests only).
+    bool pieceBeside = true;
+    // A hidden target is stacked on a found one (paper 1 §4.4) only if its prediction is
+    // within half a radius, its largest recent motion and 2 px of that one: a standing
+    // target cannot be at a passer's coordinate (off: wherever its outline first matched;
+    // tests only).
+    bool stackWithinReach = true;
+    // A hidden target kept inside the blob's box is moved there by at most its motion in
+    // a frame and a pixel (off: onto the box, however far; tests only).
+    bool keepWithinMotion = true;
+    // Explaining away: of two targets whose outlines the edges support alike (within
+    // 0.02: one size, one blob), one found where it could have got to (the reach above)
+    // goes before one found beyond it (off: the first listed; tests only).
+    bool reachableOnTie = true;
+    // A target whose last three measurements lie within 0.5 px a frame of each other has
+    // stopped: hidden, it stays there (off: on the quadratic, which turns back at the rate
+    // it braked; tests only).
+    bool stopStays = true;
     // A target with no edges of its own in a blob is hidden. Predicted farther than
     // `besideBlobRadii` of its radii outside that blob's box, it is hidden by something
     // else next to it (a leg over a standing foot, the other foot beside it) and keeps

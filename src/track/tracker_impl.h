@@ -77,7 +77,7 @@ struct Tracker::Impl {
     std::vector<Observation> observations;
     std::vector<Rect> windows;
     BlobList blobs{512};
-    std::vector<EdgePoint> edges, scratch;
+    std::vector<EdgePoint> edges, scratch, pieceEdges;
     ShadingScratch shadingScratch;
     std::vector<std::vector<EdgePoint>> ownEdges;
     std::vector<AssociationTarget> assoc;
@@ -271,6 +271,11 @@ struct Tracker::Impl {
                                std::span<const OutlineMatch> match, std::span<const uint8_t> done);
     // A sliver of a hidden target's outline (edges no found target explains) near `from`.
     bool findSliver(TargetTrack& t, Point2 from, size_t n, Point2& at);
+    // A piece of a target hidden in `merge` showing apart from it (cut off by something
+    // not of its colour): an unclaimed blob its outline matches near its prediction.
+    bool findPiece(TargetTrack& t, const Blob& merge, Point2& at);
+    // The path a hidden target is carried on (fitPath of its measurements).
+    PathFit pathOf(const TargetTrack& t) const;
     void resetTarget(TargetTrack& t, Point2 p, double area);
 };
 

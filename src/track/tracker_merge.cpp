@@ -11,6 +11,8 @@ namespace st::track {
 
 namespace {
 constexpr double kOutlinePull = 0.05;  // matchOutline's default: a weak pull towards the prediction
+constexpr double kSupportTie = 0.02;  // supports this close are alike (edge counts differ by a pixel or so)
+constexpr double kStillSpeed = 0.5;  // pixels per frame: a standing target's centroid jitter
 }  // namespace
 
 void Tracker::Impl::measureGroup(int j) {
@@ -112,6 +114,13 @@ void Tracker::Impl::measureGroup(int j) {
         // (at least `minSupport`) is found and takes the edge pixels its outline explains.
         std::array<uint8_t, Associator::kMaxClusterTargets> eligible;
         eligible.fill(1);
+        // Found no farther from its prediction than half its radius, its largest recent
+        // motion and 2 px: where it could have got to.
+        auto withinReach = [&](size_t a) {
+            const TargetTrack& t = targets[size_t(members[a])];
+            return std::hypot(match[a].centre.x - t.predicted.x, match[a].centre.y - t.predicted.y) <=
+                   0.5 * t.radius + std::hypot(t.reach.x, t.reach.y) + 2;
+        };
         auto explainAway = [&](double minSupport, bool rematchFirst, double pull) {
             for (size_t round = 0; round < n; ++round) {
                 int pick = -1;
@@ -121,7 +130,13 @@ void Tracker::Impl::measureGroup(int j) {
                         match[a] = matchOutline(targets[size_t(members[a])].outline, remaining,
                                                 targets[size_t(members[a])].predicted, rangeOf(targets[size_t(members[a])]), pull);
                     own[a] = match[a].support;
-                    if (pick < 0 || own[a] > own[size_t(pick)]) pick = int(a);
+                    // Of two supported alike (one outline explaining the same edges), one
+                    // found where it could have got to first.
+                    bool better = pick < 0 || own[a] > own[size_t(pick)];
+                    if (config.reachableOnTie && pick >= 0 && std::abs(own[a] - own[size_t(pick)]) <= kSupportTie &&
+                        withinReach(a) != withinReach(size_t(pick)))
+                        better = withinReach(a);
+                    if (better) pick = int(a);
                 }
                 if (pick < 0 || own[size_t(pick)] < minSupport) break;
                 done[size_t(pick)] = 1;
@@ -196,10 +211,19 @@ void Tracker::Impl::measureGroup(int j) {
     for (size_t a = 0; a < n; ++a) {
         const TargetTrack& t = targets[size_t(members[a])];
         if (done[a] || !t.outline.valid()) continue;
-        for (size_t p = 0; p < n; ++p)
-            if (done[p] && std::hypot(first[a].centre.x - first[p].centre.x, first[a].centre.y - first[p].centre.y) <
-                               0.5 * std::min(t.radius, targets[size_t(members[p])].radius))
-                stackedOn[a] = int(p);
+        for (size_t p = 0; p < n; ++p) {
+            const double near = 0.5 * std::min(t.radius, targets[size_t(members[p])].radius);
+            if (!done[p] || std::hypot(first[a].centre.x - first[p].centre.x, first[a].centre.y - first[p].centre.y) >= near)
+                continue;
+            // ... and only if it could have got there: its prediction within that and its
+            // largest recent motion (and a little) of the one found. A standing target whose
+            // outline, searched a few pixels about it, reached a passer's edges is not on it.
+            const double motion = std::hypot(t.reach.x, t.reach.y);
+            if (config.stackWithinReach &&
+                std::hypot(t.predicted.x - match[p].centre.x, t.predicted.y - match[p].centre.y) > near + motion + 2)
+                continue;
+            stackedOn[a] = int(p);
+        }
     }
     // Two of one size found in one blob nearly on top of each other: their outlines fit
     // either position about equally (each explains one side of the union), so the first
@@ -271,6 +295,8 @@ void Tracker::Impl::measureGroup(int j) {
         } else if (!t.outline.valid()) {
             const RegionCentroid c = centroidNear(mask, b.cls, b.bbox, t.predicted, 0.5 * t.radius + 1);
             accept(t, c.area ? c.centre : t.predicted, 0.4f, true);
+        } else if (Point2 piece; config.pieceBeside && findPiece(t, b, piece)) {
+            accept(t, piece, 0.5f, true);
         } else {
             // Hidden behind / inside the others: on the path of its own motion going in
             // (paper 1 §4.4: its motion, not the blob's), else with the one it is
@@ -287,8 +313,15 @@ void Tracker::Impl::measureGroup(int j) {
             // inside it: the prediction stands. Placed by a sliver of its own: it stands.
             if (!bySliver && (stackedOn[a] >= 0 || config.besideBlobRadii < 0 ||
                               distanceToBox(p, b.bbox) <= config.besideBlobRadii * t.radius)) {
-                p.x = std::clamp(p.x, double(b.bbox.x), double(b.bbox.right() - 1));
-                p.y = std::clamp(p.y, double(b.bbox.y), double(b.bbox.bottom() - 1));
+                Point2 q{std::clamp(p.x, double(b.bbox.x), double(b.bbox.right() - 1)),
+                         std::clamp(p.y, double(b.bbox.y), double(b.bbox.bottom() - 1))};
+                // By no more than it moves in a frame (and a pixel): the box is where a
+                // drifting path is brought back to, not where a standing target is dragged.
+                const double shift = std::hypot(q.x - p.x, q.y - p.y);
+                const double most = std::hypot(t.velocity.x, t.velocity.y) + 1;
+                if (config.keepWithinMotion && shift > most)
+                    q = {p.x + (q.x - p.x) * most / shift, p.y + (q.y - p.y) * most / shift};
+                p = q;
             }
             t.pos = p;
             t.history.push(t.pos);
@@ -325,7 +358,7 @@ Tracker::Impl::HiddenPlace Tracker::Impl::hiddenPosition(TargetTrack& t, Point2 
     // Only for one measured going in: one predicted into the blob from out of view says
     // nothing of where it is in it.
     if (!t.hiddenPath.valid() && t.measured.size() > 0 && frameIndex - t.measured.newest().frame <= 2)
-        t.hiddenPath = fitPath(t.measured, config.pathFrames);
+        t.hiddenPath = pathOf(t);
     if (!t.hiddenPath.valid()) return {fallback, false};
     t.heldBehind = false;
     Point2 p = t.hiddenPath.at(frameIndex), found;
@@ -351,6 +384,49 @@ Tracker::Impl::HiddenPlace Tracker::Impl::hiddenPosition(TargetTrack& t, Point2 
     return {p, false};
 }
 
+PathFit Tracker::Impl::pathOf(const TargetTrack& t) const {
+    PathFit fit = fitPath(t.measured, config.pathFrames);
+    // Come to a stop (its last three measurements, a frame apart, within its centroid's
+    // jitter of each other): it stays there until seen to move. The quadratic through a
+    // stop turns back at the rate it braked, ten pixels and more after a few frames.
+    const int n = t.measured.size();
+    if (!config.stopStays || !fit.valid() || n < 3) return fit;
+    for (int i = n - 2; i >= n - 3; --i) {
+        const MeasuredTrack::Sample &a = t.measured.at(i), &b = t.measured.at(i + 1);
+        if (b.frame - a.frame != 1 || std::hypot(b.p.x - a.p.x, b.p.y - a.p.y) >= kStillSpeed) return fit;
+    }
+    fit.c1 = fit.c2 = {};
+    return fit;
+}
+
+bool Tracker::Impl::findPiece(TargetTrack& t, const Blob& merge, Point2& at) {
+    // The associator puts a target whose centre is hidden with the blob its prediction
+    // lies in: a piece of it beside that blob (cut off by a leg) costs it more, being far
+    // smaller than it and centred off it. Matched like a sliver, with as many edges.
+    if (!t.outlineWhole) return false;
+    int best = -1;
+    OutlineMatch bestMatch;
+    for (size_t j = 0; j < blobs.size(); ++j) {
+        const Blob& p = blobs[j];
+        if (claimed[j] || p.cls != merge.cls || &p == &merge || double(p.area) >= t.area) continue;
+        if (distanceToBox(t.predicted, p.bbox) > t.radius) continue;
+        pieceEdges.clear();
+        collectEdges(mask, p.cls, inflate(p.bbox, 1), pieceEdges);
+        const OutlineMatch m = matchOutline(t.outline, pieceEdges, t.predicted, 6);
+        if (m.support * t.outline.edgeCount() < config.minSliverEdges ||
+            std::hypot(m.centre.x - t.predicted.x, m.centre.y - t.predicted.y) >= 6)
+            continue;
+        if (best < 0 || m.support > bestMatch.support) {
+            best = int(j);
+            bestMatch = m;
+        }
+    }
+    if (best < 0) return false;
+    claimed[size_t(best)] = 1;
+    at = bestMatch.centre;
+    return true;
+}
+
 bool Tracker::Impl::findSliver(TargetTrack& t, Point2 from, size_t n, Point2& at) {
     // Emerging (or about to vanish): a sliver of its outline that no found target
     // explains (the edges left after explaining away) places it across the sliver, the
@@ -364,7 +440,7 @@ bool Tracker::Impl::findSliver(TargetTrack& t, Point2 from, size_t n, Point2& at
         return false;
     if (config.sliverRefit) {
         t.measured.push(frameIndex, m.centre, 0.7);
-        t.hiddenPath = fitPath(t.measured, config.pathFrames);
+        t.hiddenPath = pathOf(t);
     }
     at = m.centre;
     return true;
@@ -374,7 +450,6 @@ bool Tracker::Impl::findSliver(TargetTrack& t, Point2 from, size_t n, Point2& at
 // and whether it kept its speed (cross: it will come out beyond) or was slowing down
 // (oppose: it will turn back). Called before this frame's position is added.
 void Tracker::Impl::collapse(TargetTrack& t) {
-    constexpr double kStillSpeed = 0.5;  // pixels per frame
     if (t.collapsed) return;
     // The newest estimate, taken as the targets were closing in on one coordinate, is
     // the least reliable: the test and the direction use the frames before it.

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "synthetic.h"
 #include "track/tracker.h"
@@ -47,6 +48,112 @@ TEST(UnseenPath, TargetHiddenByAPropIsCarriedOnItsOwnPath) {
     }
     EXPECT_LT(worst[0], 1.0);  // 0.10 measured
     EXPECT_GT(worst[1], 3.0);  // 5.4 measured
+}
+
+
+// A target (a foot) that comes to a stop at (100, 120), is then wholly hidden by a board
+// while another of its colour passes in front of the board just below it, at 4 px a
+// frame. The passer's blob is where the hidden one is looked for. `piece`: the board
+// leaves a strip of the hidden one's left side in view, apart from the passer.
+struct BoardPass {
+    double worst = 0;       // the hidden target's largest error while hidden
+    double passerWorst = 0;  // the passer's largest error
+    int stacked = 0;        // frames it was reported at the passer's position
+};
+template <class Rule>
+BoardPass passBelowABoard(Rule rule, bool piece, double passY, double speedBefore = 0) {
+    TrackerConfig c = discConfig(240, 200, 2);
+    rule(c);
+    Tracker tracker(c);
+    // Moving right at `speedBefore` until it stops at 100 in frame 12, two frames before
+    // the board comes up.
+    auto hiddenX = [&](int f) { return 100.0 - speedBefore * std::max(0, 12 - f); };
+    auto passerX = [](int f) { return 180.0 - 4.0 * f; };
+    tracker.initialiseAt(0, {hiddenX(0), 120});
+    tracker.initialiseAt(1, {passerX(0), passY});
+    Image image(240, 200, PixelFormat::kRgb24);
+    BoardPass out;
+    for (int f = 0; f < 36; ++f) {
+        const Disc hidden{hiddenX(f), 120, 12}, passer{passerX(f), passY, 12};
+        // Up while the passer is within 22 px of the hidden one's centre.
+        const bool board = std::abs(passer.x - hidden.x) <= 22;
+        std::vector<Layer> layers{disc(hidden)};
+        if (board) layers.push_back(prop({piece ? 94 : 86, 104, 114, 136}));
+        layers.push_back(disc(passer));
+        draw(image, layers);
+        const auto obs = tracker.update(image.view());
+        out.passerWorst = std::max(out.passerWorst, std::hypot(obs[1].position.x - passer.x, obs[1].position.y - passer.y));
+        if (!board) continue;
+        out.worst = std::max(out.worst, std::hypot(obs[0].position.x - hidden.x, obs[0].position.y - hidden.y));
+        out.stacked += std::hypot(obs[0].position.x - obs[1].position.x, obs[0].position.y - obs[1].position.y) < 2;
+    }
+    return out;
+}
+
+TrackerConfig& all(TrackerConfig& c) { return c; }
+
+void print(const char* what, const BoardPass& p) {
+    std::printf("%s: hidden one %.2f px off at worst, %d frames on the passer; passer %.2f px off at worst\n", what,
+                p.worst, p.stacked, p.passerWorst);
+}
+
+TEST(BoardPass, StandingTargetIsNotStackedOnAPasserBelowIt) {
+    // The passer's centre comes 11 px below the hidden one's. Without the rule the hidden
+    // one's outline, searched a few pixels about where it stands, reaches the passer's
+    // edges: it is stacked on the passer and carried off with it.
+    const BoardPass with = passBelowABoard(all, false, 131);
+    print("with", with);
+    const BoardPass without = passBelowABoard([](TrackerConfig& c) { c.stackWithinReach = false; }, false, 131);
+    print("without", without);
+    EXPECT_EQ(with.stacked, 0);
+    EXPECT_LT(with.worst, 1.5);     // 1.0 measured
+    EXPECT_GT(without.stacked, 4);  // 9 measured
+    EXPECT_GT(without.worst, 8.0);  // 22.0 measured
+}
+
+TEST(BoardPass, StandingTargetIsNotDraggedIntoThePassersBox) {
+    // Hidden with the passer's blob, 9 px left of its box: moved onto the box it comes
+    // onto the passer's edges, is stacked there and carried off.
+    const BoardPass without = passBelowABoard([](TrackerConfig& c) { c.keepWithinMotion = false; }, false, 131);
+    print("without", without);
+    EXPECT_GT(without.worst, 8.0);  // 22.8 measured (1.0 with the rule, above)
+}
+
+TEST(BoardPass, OfTwoOutlinesExplainingOneBlobTheOneThatCouldHaveGotThereTakesIt) {
+    // Both outlines (one size) explain the passer's blob alike; the hidden one, listed
+    // first and standing 11 px off, takes it without the rule: the passer is then
+    // "hidden" and stacked on it.
+    const BoardPass without = passBelowABoard([](TrackerConfig& c) { c.reachableOnTie = false; }, false, 131);
+    print("without", without);
+    EXPECT_GT(without.stacked, 4);  // 8 measured
+    EXPECT_GT(without.worst, 8.0);  // 22.0 measured
+}
+
+TEST(BoardPass, TargetThatStoppedStaysWhereItStopped) {
+    // Moving at 2 px a frame, it stops two frames before the board hides it: the
+    // quadratic through the stop turns back and runs 28 px off in the twelve frames
+    // hidden.
+    const BoardPass with = passBelowABoard(all, false, 131, 2.0);
+    print("with", with);
+    const BoardPass without = passBelowABoard([](TrackerConfig& c) { c.stopStays = false; }, false, 131, 2.0);
+    print("without", without);
+    EXPECT_LT(with.worst, 1.5);     // 1.2 measured
+    EXPECT_GT(without.worst, 8.0);  // 28.6 measured
+}
+
+TEST(BoardPass, HiddenTargetIsPlacedByItsPieceApartFromTheMerge) {
+    // The board leaves the hidden one's left strip in view, a blob of its own too small to
+    // be taken for it; it is looked for in the passer's blob, 16 px below. On the path
+    // through its stop (the stop rule off, so that the path is wrong) it runs 6.5 px off;
+    // its outline on the strip places it.
+    auto noStop = [](TrackerConfig& c) { c.stopStays = false; };
+    const BoardPass with = passBelowABoard(noStop, true, 136, 2.0);
+    print("with", with);
+    const BoardPass without = passBelowABoard([&](TrackerConfig& c) { noStop(c); c.pieceBeside = false; }, true, 136, 2.0);
+    print("without", without);
+    EXPECT_LT(with.worst, 3.0);     // 2.2 measured
+    EXPECT_GT(without.worst, 5.0);  // 6.5 measured
+    EXPECT_LT(with.passerWorst, 1.0);
 }
 
 }  // namespace

@@ -4,12 +4,11 @@
 //
 // What is asserted: on every scenario the tracker has no more identity swaps and
 // more coverage than the baseline; each of the floors (zero swaps, >= 98 % of
-// frames within 2 px, re-acquisition <= 3 frames) on every scenario where it holds,
-// the measured level (a little below) where it does not;
-// fast motion followed without loss in windows <= 1/16 of the frame. The scenarios
-// below the floors are listed in docs/TRACKING.md with the cause (not done).
+// frames within 2 px, re-acquisition <= 3 frames) on every scenario in both cameras;
+// fast motion followed without loss in windows <= 1/16 of the frame.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 
 #include "scenario_harness.h"
@@ -39,7 +38,7 @@ constexpr Expect kScenarios[] = {
     {"three_merge", {kFloorCoverage, kFloorCoverage}, kFloorSwaps, kFloorReacquisition},
     {"illumination_half", {kFloorCoverage, kFloorCoverage}, kFloorSwaps, kFloorReacquisition},
     {"hand_over_face", {kFloorCoverage, kFloorCoverage}, kFloorSwaps, kFloorReacquisition},
-    {"feet_stepping", {kFloorCoverage, 0.955}, kFloorSwaps, kFloorReacquisition},
+    {"feet_stepping", {kFloorCoverage, kFloorCoverage}, kFloorSwaps, kFloorReacquisition},
 };
 
 TEST(ScenarioAccuracy, TrackerAgainstNaiveBaseline) {
@@ -71,29 +70,47 @@ TEST(ScenarioAccuracy, TrackerAgainstNaiveBaseline) {
     std::printf("\n%s", table.c_str());
 }
 
-TEST(ScenarioAccuracy, FeetAreFollowedByTheirSliversAndTheirChangingOutlines) {
-    // Two rules measured on the rendered feet, each switched off in turn (left camera):
+TEST(ScenarioAccuracy, FeetAreFollowedByTheirSliversPiecesAndChangingOutlines) {
+    // Rules measured on the rendered feet, each switched off in turn:
     // - The right foot passing behind the standing left one, its own leg and the left foot
     //   hiding all but a sliver of it (frames 160, 187): placed by the sliver before being
     //   held on the left foot's centre, it stays within 2 px; held first, 8.6 px off.
     // - The left foot stepping back over the right one recedes and turns, 34 -> 28 px wide
     //   in 8 frames: its outline follows while all of it shows in the merge (131-134),
     //   so that it is not placed by its wider outline of frame 130, 2-2.7 px off (136, 137).
-    // Measured: 98.0 % of frames all within 2 px with both, 95.5 % without the sliver
-    // rule, 97.0 % without the outline update.
+    // - The standing right foot, its centre behind the left leg as the left foot steps
+    //   back past it (131): the piece left of the leg places it, not the left foot's box.
+    // - The same, all but 9 px of it hidden (134): its outline, searched about where it
+    //   stands, reaches the left foot's edges 11 px off; standing, it is not stacked there.
+    // Measured, left / right camera: 99.0 / 98.0 % of frames all within 2 px with every
+    // rule; without the sliver first 97.0 / 96.5, without the outline update 98.0 / 98.0,
+    // without the piece 98.5 / 96.5, without the reach of a stack 98.5 / 97.5.
     RunOptions base;
     base.naive = false;
-    RunOptions noSliver = base, noUpdate = base;
+    base.cameras = 2;
+    RunOptions noSliver = base, noUpdate = base, noPiece = base, noReach = base;
     noSliver.base.sliverFirst = false;
     noUpdate.base.outlineUpdateSupport = 2;
-    const double all = runScenario("feet_stepping", base).cameras[0].tracker.coverage();
-    const double a = runScenario("feet_stepping", noSliver).cameras[0].tracker.coverage();
-    const double b = runScenario("feet_stepping", noUpdate).cameras[0].tracker.coverage();
-    std::printf("feet_stepping: %.1f %% with both rules, %.1f %% without the sliver first, %.1f %% without the "
-                "outline update\n",
-                100 * all, 100 * a, 100 * b);
-    EXPECT_GE(all - a, 0.015);
-    EXPECT_GE(all - b, 0.0075);
+    noPiece.base.pieceBeside = false;
+    noReach.base.stackWithinReach = false;
+    auto coverage = [](const RunOptions& o) {
+        const ScenarioRun run = runScenario("feet_stepping", o);
+        return std::array<double, 2>{run.cameras[0].tracker.coverage(), run.cameras[1].tracker.coverage()};
+    };
+    const auto all = coverage(base), a = coverage(noSliver), b = coverage(noUpdate), c = coverage(noPiece),
+               d = coverage(noReach);
+    std::printf("feet_stepping, left / right: %.1f / %.1f %% with every rule; without the sliver first %.1f / %.1f, "
+                "the outline update %.1f / %.1f, the piece %.1f / %.1f, the reach of a stack %.1f / %.1f\n",
+                100 * all[0], 100 * all[1], 100 * a[0], 100 * a[1], 100 * b[0], 100 * b[1], 100 * c[0], 100 * c[1],
+                100 * d[0], 100 * d[1]);
+    // One frame is 0.5 %.
+    EXPECT_GE(all[0] - a[0], 0.015);
+    EXPECT_GE(all[1] - a[1], 0.0125);
+    EXPECT_GE(all[0] - b[0], 0.0075);
+    EXPECT_GE(all[0] - c[0], 0.004);
+    EXPECT_GE(all[1] - c[1], 0.004);
+    EXPECT_GE(all[0] - d[0], 0.004);
+    EXPECT_GE(all[1] - d[1], 0.004);
 }
 
 TEST(ScenarioAccuracy, HandOverTheFaceOnShadingIsHeldToItsMotionGoingIn) {

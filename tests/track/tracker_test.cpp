@@ -169,7 +169,7 @@ std::vector<Disc> encounter(int f, bool cross, bool hardBraking = false) {
 }
 
 struct EncounterRules {
-    bool crossOppose = true, hiddenPath = true, hiddenInside = true;
+    bool crossOppose = true, hiddenPath = true, hiddenInside = true, stopStays = true;
 };
 
 Outcome runEncounter(bool cross, EncounterRules rules, bool hardBraking = false) {
@@ -177,6 +177,7 @@ Outcome runEncounter(bool cross, EncounterRules rules, bool hardBraking = false)
     c.crossOppose = rules.crossOppose;
     c.hiddenPath = rules.hiddenPath;
     c.hiddenInside = rules.hiddenInside;
+    c.stopStays = rules.stopStays;
     Tracker tracker(c);
     const auto first = encounter(0, cross, hardBraking);
     tracker.initialiseAt(0, {first[1].x, first[1].y});  // target 0 = A
@@ -235,14 +236,18 @@ TEST(CrossOrOppose, WithoutTheRuleOneOfTheEncountersSwaps) {
 TEST(HiddenPath, TargetBrakingBehindAnEqualOneStaysWithItUntilItShows) {
     // Braking ever harder into the meeting (a clap): the quadratic path of the one
     // behind runs on past the turn. Behind an equal target alone it can only be where
-    // that one is; without that it rides its path out of the blob, 12 px off.
+    // that one is; without that it rides its path out of the blob, 4.4 px off (where it
+    // came to a stop going in, the stop rule holds it back), 12 px without the stop rule.
     EncounterRules rules;
     const Outcome with = runEncounter(false, rules, true);
     rules.hiddenInside = false;
     const Outcome without = runEncounter(false, rules, true);
+    rules.stopStays = false;
+    const Outcome withoutEither = runEncounter(false, rules, true);
     EXPECT_EQ(with.swaps, 0);
     EXPECT_LT(with.overlapError, 1.5);  // 1.14 measured
-    EXPECT_GT(without.overlapError, 8.0);
+    EXPECT_GT(without.overlapError, 3.0);
+    EXPECT_GT(withoutEither.overlapError, 8.0);
 }
 
 // Three discs of one colour at different depths (radii 17, 16, 14.5; the smallest
@@ -345,11 +350,14 @@ TEST(Hidden, TargetHiddenBesideAnotherKeepsItsPlace) {
     // A standing target (r 12) is hidden by a background-coloured prop (a leg over a
     // foot) while a same-coloured one comes to stand just below it (the other foot).
     // The hidden one has no edges in the other's blob and keeps its prediction; were
-    // it kept inside the nearest blob's box, it would be dragged onto the other target
-    // while hidden (40 px off; found again where it stands when it reappears).
+    // it moved onto the nearest blob's box however far, it would be dragged onto the other
+    // target while hidden (40 px off; found again where it stands when it reappears).
     for (bool rule : {true, false}) {
         TrackerConfig c = discConfig(320, 240, 2);
-        if (!rule) c.besideBlobRadii = -1;
+        if (!rule) {
+            c.besideBlobRadii = -1;
+            c.keepWithinMotion = false;
+        }
         Tracker tracker(c);
         const Disc still{100, 100, 12};
         auto other = [](int f) { return Disc{100, std::max(160.0 - 2 * f, 140.0), 12}; };
