@@ -128,7 +128,7 @@ struct TrackerConfig {
     // 0.02: one size, one blob), one found where it could have got to (the reach above)
     // goes before one found beyond it (off: the first listed; tests only).
     bool reachableOnTie = true;
-    // A target whose last three measurements lie within 0.5 px a frame of each other has
+    // A target whose last four measurements lie within 0.5 px a frame of each other has
     // stopped: hidden, it stays there (off: on the quadratic, which turns back at the rate
     // it braked; tests only).
     bool stopStays = true;

@@ -386,12 +386,13 @@ Tracker::Impl::HiddenPlace Tracker::Impl::hiddenPosition(TargetTrack& t, Point2 
 
 PathFit Tracker::Impl::pathOf(const TargetTrack& t) const {
     PathFit fit = fitPath(t.measured, config.pathFrames);
-    // Come to a stop (its last three measurements, a frame apart, within its centroid's
+    // Come to a stop (its last four measurements, a frame apart, within its centroid's
     // jitter of each other): it stays there until seen to move. The quadratic through a
-    // stop turns back at the rate it braked, ten pixels and more after a few frames.
+    // stop turns back at the rate it braked, ten pixels and more after a few frames. (Three
+    // are not enough: a foot lifted and put down is that still for two frames at the top.)
     const int n = t.measured.size();
-    if (!config.stopStays || !fit.valid() || n < 3) return fit;
-    for (int i = n - 2; i >= n - 3; --i) {
+    if (!config.stopStays || !fit.valid() || n < 4) return fit;
+    for (int i = n - 2; i >= n - 4; --i) {
         const MeasuredTrack::Sample &a = t.measured.at(i), &b = t.measured.at(i + 1);
         if (b.frame - a.frame != 1 || std::hypot(b.p.x - a.p.x, b.p.y - a.p.y) >= kStillSpeed) return fit;
     }

@@ -65,9 +65,9 @@ BoardPass passBelowABoard(Rule rule, bool piece, double passY, double speedBefor
     TrackerConfig c = discConfig(240, 200, 2);
     rule(c);
     Tracker tracker(c);
-    // Moving right at `speedBefore` until it stops at 100 in frame 12, two frames before
-    // the board comes up.
-    auto hiddenX = [&](int f) { return 100.0 - speedBefore * std::max(0, 12 - f); };
+    // Moving right at `speedBefore` until it stops at 100 in frame 11, four frames before
+    // the board comes up (frame 15).
+    auto hiddenX = [&](int f) { return 100.0 - speedBefore * std::max(0, 11 - f); };
     auto passerX = [](int f) { return 180.0 - 4.0 * f; };
     tracker.initialiseAt(0, {hiddenX(0), 120});
     tracker.initialiseAt(1, {passerX(0), passY});
@@ -130,21 +130,21 @@ TEST(BoardPass, OfTwoOutlinesExplainingOneBlobTheOneThatCouldHaveGotThereTakesIt
 }
 
 TEST(BoardPass, TargetThatStoppedStaysWhereItStopped) {
-    // Moving at 2 px a frame, it stops two frames before the board hides it: the
-    // quadratic through the stop turns back and runs 28 px off in the twelve frames
+    // Moving at 2 px a frame, it stops four frames before the board hides it: the
+    // quadratic through the stop turns back and runs 35 px off in the twelve frames
     // hidden.
     const BoardPass with = passBelowABoard(all, false, 131, 2.0);
     print("with", with);
     const BoardPass without = passBelowABoard([](TrackerConfig& c) { c.stopStays = false; }, false, 131, 2.0);
     print("without", without);
-    EXPECT_LT(with.worst, 1.5);     // 1.2 measured
-    EXPECT_GT(without.worst, 8.0);  // 28.6 measured
+    EXPECT_LT(with.worst, 1.5);     // 1.1 measured
+    EXPECT_GT(without.worst, 8.0);  // 34.9 measured
 }
 
 TEST(BoardPass, HiddenTargetIsPlacedByItsPieceApartFromTheMerge) {
     // The board leaves the hidden one's left strip in view, a blob of its own too small to
     // be taken for it; it is looked for in the passer's blob, 16 px below. On the path
-    // through its stop (the stop rule off, so that the path is wrong) it runs 6.5 px off;
+    // through its stop (the stop rule off, so that the path is wrong) it runs 20 px off;
     // its outline on the strip places it.
     auto noStop = [](TrackerConfig& c) { c.stopStays = false; };
     const BoardPass with = passBelowABoard(noStop, true, 136, 2.0);
@@ -152,7 +152,7 @@ TEST(BoardPass, HiddenTargetIsPlacedByItsPieceApartFromTheMerge) {
     const BoardPass without = passBelowABoard([&](TrackerConfig& c) { noStop(c); c.pieceBeside = false; }, true, 136, 2.0);
     print("without", without);
     EXPECT_LT(with.worst, 3.0);     // 2.2 measured
-    EXPECT_GT(without.worst, 5.0);  // 6.5 measured
+    EXPECT_GT(without.worst, 5.0);  // 20.4 measured
     EXPECT_LT(with.passerWorst, 1.0);
 }
 
