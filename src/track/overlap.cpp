@@ -273,8 +273,7 @@ OutlineMatch matchOutline(const OutlineTemplate& tmpl, std::span<const EdgePoint
         best.centre = predicted;
         return best;
     }
-    const int cx = int(std::lround(predicted.x - tmpl.centre().x));
-    const int cy = int(std::lround(predicted.y - tmpl.centre().y));
+    const auto [cx, cy] = tmpl.shiftTo(predicted);
     const int side = 2 * range + 1;
     // Costs on the search grid, kept for the sub-pixel step (range is small: <= 16).
     constexpr int kMaxSide = 33;

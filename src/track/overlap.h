@@ -2,6 +2,7 @@
 // Estimating targets inside merged blobs (paper 1 §4, §4.3, §4.4). All of it works on a
 // frame-sized class mask that the tracker fills from the segmenter's window masks.
 
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -130,6 +131,15 @@ public:
         if (gx < 0 || gy < 0 || gx >= box_.width || gy >= box_.height) return kTruncation;
         return dist_[size_t(gy) * size_t(box_.width) + size_t(gx)];
     }
+    // The whole-pixel shift that puts its centre at `centre`: matches are placed to a
+    // fraction of a pixel, the edges they explain looked up on the grid.
+    struct Shift {
+        int dx = 0, dy = 0;
+    };
+    Shift shiftTo(Point2 centre) const {
+        return {int(std::lround(centre.x - centre_.x)), int(std::lround(centre.y - centre_.y))};
+    }
+    float distance(int x, int y, Shift s) const { return distance(x, y, s.dx, s.dy); }
     Point2 centre() const { return centre_; }
     const Rect& box() const { return box_; }
 

@@ -141,9 +141,8 @@ void Tracker::Impl::measureGroup(int j) {
                 if (pick < 0 || own[size_t(pick)] < minSupport) break;
                 done[size_t(pick)] = 1;
                 const OutlineTemplate& o = targets[size_t(members[size_t(pick)])].outline;
-                const int dx = int(std::lround(match[size_t(pick)].centre.x - o.centre().x));
-                const int dy = int(std::lround(match[size_t(pick)].centre.y - o.centre().y));
-                std::erase_if(remaining, [&](const EdgePoint& e) { return o.distance(e.x, e.y, dx, dy) <= 1.5f; });
+                const OutlineTemplate::Shift at = o.shiftTo(match[size_t(pick)].centre);
+                std::erase_if(remaining, [&](const EdgePoint& e) { return o.distance(e.x, e.y, at) <= 1.5f; });
             }
         };
         explainAway(config.minOwnSupport, false, kOutlinePull);
@@ -174,9 +173,7 @@ void Tracker::Impl::measureGroup(int j) {
                 for (size_t a = 0; a < n; ++a) {
                     if (!done[a]) continue;
                     const OutlineTemplate& o = targets[size_t(members[a])].outline;
-                    const int dx = int(std::lround(match[a].centre.x - o.centre().x));
-                    const int dy = int(std::lround(match[a].centre.y - o.centre().y));
-                    if (o.distance(e.x, e.y, dx, dy) <= 3.5f) return true;
+                    if (o.distance(e.x, e.y, o.shiftTo(match[a].centre)) <= 3.5f) return true;
                 }
                 return false;
             });
@@ -276,12 +273,11 @@ void Tracker::Impl::measureGroup(int j) {
                 // Nearly all of its outline shows: the edges it explains are its outline
                 // now (a box's width changes by a pixel a frame as it recedes and turns).
                 const OutlineTemplate& o = t.outline;
-                const int dx = int(std::lround(match[a].centre.x - o.centre().x));
-                const int dy = int(std::lround(match[a].centre.y - o.centre().y));
+                const OutlineTemplate::Shift at = o.shiftTo(match[a].centre);
                 scratch.clear();
                 int x0 = INT16_MAX, y0 = INT16_MAX, x1 = INT16_MIN, y1 = INT16_MIN;
                 for (const EdgePoint& e : edges)
-                    if (o.distance(e.x, e.y, dx, dy) <= 1.5f) {
+                    if (o.distance(e.x, e.y, at) <= 1.5f) {
                         scratch.push_back(e);
                         x0 = std::min<int>(x0, e.x), y0 = std::min<int>(y0, e.y);
                         x1 = std::max<int>(x1, e.x), y1 = std::max<int>(y1, e.y);
