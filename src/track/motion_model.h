@@ -99,6 +99,7 @@ private:
 struct PathFit {
     int64_t frame = -1;  // last measurement; -1: no fit
     Point2 c0, c1, c2;
+    bool stopped = false;  // come to a stop: at c0 from then on (TrackerConfig::stopStays)
     bool valid() const { return frame >= 0; }
     Point2 at(int64_t f) const {
         const double t = double(f - frame);

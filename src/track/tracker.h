@@ -132,6 +132,9 @@ struct TrackerConfig {
     // stopped: hidden, it stays there (off: on the quadratic, which turns back at the rate
     // it braked; tests only).
     bool stopStays = true;
+    // ... and coming out it is matched with this pull towards where it stood (as on the
+    // shading steps; 0.05 on the mask's edges otherwise: off; tests only).
+    double stoppedPull = 1.0;
     // A target with no edges of its own in a blob is hidden. Predicted farther than
     // `besideBlobRadii` of its radii outside that blob's box, it is hidden by something
     // else next to it (a leg over a standing foot, the other foot beside it) and keeps

@@ -94,9 +94,15 @@ void Tracker::Impl::measureGroup(int j) {
         // Wider the longer it has been hidden: the prediction drifts.
         return std::clamp(int(4 + 0.5 * std::hypot(t.velocity.x, t.velocity.y) + 2 * t.unseen + t.hiddenFrames), 4, 16);
     };
+    // Hidden after it stopped, a target is where it stood to within its jitter: coming out,
+    // the few pixels of its outline that show weigh less against that than against a
+    // prediction from its motion (the standing foot as the other steps back past it).
+    auto pullOf = [&](const TargetTrack& t, double pull) {
+        return t.hiddenPath.valid() && t.hiddenPath.stopped ? std::max(pull, config.stoppedPull) : pull;
+    };
     for (size_t a = 0; a < n; ++a) {
         const TargetTrack& t = targets[size_t(members[a])];
-        match[a] = matchOutline(t.outline, edges, t.predicted, rangeOf(t));
+        match[a] = matchOutline(t.outline, edges, t.predicted, rangeOf(t), pullOf(t, kOutlinePull));
     }
     // Boundary elimination by explaining away (Fig. 12, 13): the target whose outline
     // the edges support best takes the edge pixels it explains; the others are found
@@ -128,7 +134,8 @@ void Tracker::Impl::measureGroup(int j) {
                     if (done[a] || !eligible[a] || !targets[size_t(members[a])].outline.valid()) continue;
                     if (round > 0 || rematchFirst)
                         match[a] = matchOutline(targets[size_t(members[a])].outline, remaining,
-                                                targets[size_t(members[a])].predicted, rangeOf(targets[size_t(members[a])]), pull);
+                                                targets[size_t(members[a])].predicted, rangeOf(targets[size_t(members[a])]),
+                                                pullOf(targets[size_t(members[a])], pull));
                     own[a] = match[a].support;
                     // Of two supported alike (one outline explaining the same edges), one
                     // found where it could have got to first.
@@ -393,6 +400,7 @@ PathFit Tracker::Impl::pathOf(const TargetTrack& t) const {
         if (b.frame - a.frame != 1 || std::hypot(b.p.x - a.p.x, b.p.y - a.p.y) >= kStillSpeed) return fit;
     }
     fit.c1 = fit.c2 = {};
+    fit.stopped = true;
     return fit;
 }
 

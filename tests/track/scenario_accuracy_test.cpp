@@ -82,27 +82,32 @@ TEST(ScenarioAccuracy, FeetAreFollowedByTheirSliversPiecesAndChangingOutlines) {
     //   back past it (131): the piece left of the leg places it, not the left foot's box.
     // - The same, all but 9 px of it hidden (134): its outline, searched about where it
     //   stands, reaches the left foot's edges 11 px off; standing, it is not stacked there.
-    // Measured, left / right camera: 99.0 / 98.0 % of frames all within 2 px with every
-    // rule; without the sliver first 97.0 / 96.5, without the outline update 98.0 / 98.0,
-    // without the piece 98.5 / 96.5, without the reach of a stack 98.5 / 97.5.
+    // - The same coming out again, 153 px showing (135, right camera): held to where it
+    //   stood, not matched 2.8 px low on the few pixels of its outline that show.
+    // Measured, left / right camera: 99.0 / 98.5 % of frames all within 2 px with every
+    // rule; without the sliver first 97.0 / 97.0, without the outline update 98.0 / 98.5,
+    // without the piece 98.5 / 96.5, without the reach of a stack 98.5 / 97.5, without the
+    // pull to where it stopped 99.0 / 98.0.
     RunOptions base;
     base.naive = false;
     base.cameras = 2;
-    RunOptions noSliver = base, noUpdate = base, noPiece = base, noReach = base;
+    RunOptions noSliver = base, noUpdate = base, noPiece = base, noReach = base, noPull = base;
     noSliver.base.sliverFirst = false;
     noUpdate.base.outlineUpdateSupport = 2;
     noPiece.base.pieceBeside = false;
     noReach.base.stackWithinReach = false;
+    noPull.base.stoppedPull = 0.05;
     auto coverage = [](const RunOptions& o) {
         const ScenarioRun run = runScenario("feet_stepping", o);
         return std::array<double, 2>{run.cameras[0].tracker.coverage(), run.cameras[1].tracker.coverage()};
     };
     const auto all = coverage(base), a = coverage(noSliver), b = coverage(noUpdate), c = coverage(noPiece),
-               d = coverage(noReach);
+               d = coverage(noReach), e = coverage(noPull);
     std::printf("feet_stepping, left / right: %.1f / %.1f %% with every rule; without the sliver first %.1f / %.1f, "
-                "the outline update %.1f / %.1f, the piece %.1f / %.1f, the reach of a stack %.1f / %.1f\n",
+                "the outline update %.1f / %.1f, the piece %.1f / %.1f, the reach of a stack %.1f / %.1f, the pull to "
+                "where it stopped %.1f / %.1f\n",
                 100 * all[0], 100 * all[1], 100 * a[0], 100 * a[1], 100 * b[0], 100 * b[1], 100 * c[0], 100 * c[1],
-                100 * d[0], 100 * d[1]);
+                100 * d[0], 100 * d[1], 100 * e[0], 100 * e[1]);
     // One frame is 0.5 %.
     EXPECT_GE(all[0] - a[0], 0.015);
     EXPECT_GE(all[1] - a[1], 0.0125);
@@ -111,6 +116,7 @@ TEST(ScenarioAccuracy, FeetAreFollowedByTheirSliversPiecesAndChangingOutlines) {
     EXPECT_GE(all[1] - c[1], 0.004);
     EXPECT_GE(all[0] - d[0], 0.004);
     EXPECT_GE(all[1] - d[1], 0.004);
+    EXPECT_GE(all[1] - e[1], 0.004);
 }
 
 TEST(ScenarioAccuracy, HandOverTheFaceOnShadingIsHeldToItsMotionGoingIn) {
