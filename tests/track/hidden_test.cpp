@@ -156,5 +156,48 @@ TEST(BoardPass, HiddenTargetIsPlacedByItsPieceApartFromTheMerge) {
     EXPECT_LT(with.passerWorst, 1.0);
 }
 
+
+struct Recede {
+    double worstFront = 0;  // the front one, every frame
+    double worstApart = 0;  // the small one once its blob is apart again (frame 34 on)
+};
+Recede recedeOverASmallerOne(double outlineUpdateSupport) {
+    TrackerConfig c = discConfig(320, 240, 2);
+    c.outlineUpdateSupport = outlineUpdateSupport;
+    Tracker tracker(c);
+    // The front disc moves right at 2 px a frame and shrinks from r 18 to 16.4 in frames
+    // 12-28 (receding, as a hand moving away at 0.33 m/s from 2 m at 30 fps); a small one (r 7)
+    // overtakes it from behind at 4 px a frame, wholly hidden in frames 15-25.
+    auto front = [](int f) { return Disc{80 + 2.0 * f, 120, 18 - 0.1 * std::clamp(f - 12, 0, 16)}; };
+    auto small = [](int f) { return Disc{40 + 4.0 * f, 121, 7}; };
+    tracker.initialiseAt(0, {front(0).x, front(0).y});
+    tracker.initialiseAt(1, {small(0).x, small(0).y});
+    Image image(320, 240, PixelFormat::kRgb24);
+    Recede out;
+    for (int f = 0; f < 60; ++f) {
+        testing::drawDiscs(image, {small(f), front(f)});
+        const auto obs = tracker.update(image.view());
+        out.worstFront = std::max(out.worstFront, std::hypot(obs[0].position.x - front(f).x, obs[0].position.y - front(f).y));
+        if (f >= 34)
+            out.worstApart = std::max(out.worstApart, std::hypot(obs[1].position.x - small(f).x, obs[1].position.y - small(f).y));
+    }
+    return out;
+}
+
+TEST(OutlineUpdate, FrontTargetRecedingOverASmallerOneLetsItGo) {
+    // With the small one hidden behind it, the front one matched all but a little of its
+    // outline takes the edges that outline explains as its outline. Without, its outline
+    // of frame 12 leaves the shrunk rim's edges unexplained; the small one, coming out, is
+    // found on them and stays on the front one as "tracked", its own blob never looked at
+    // (78 px off at the end). With it, the small one is lost while hidden 12 frames and
+    // re-acquired once apart.
+    const Recede with = recedeOverASmallerOne(0.95), without = recedeOverASmallerOne(2.0);
+    std::printf("front worst %.2f / %.2f px, small one apart worst %.2f / %.2f px (with / without)\n", with.worstFront,
+                without.worstFront, with.worstApart, without.worstApart);
+    EXPECT_LT(with.worstFront, 1.5);  // 1.1 measured
+    EXPECT_LT(with.worstApart, 1.0);
+    EXPECT_GT(without.worstApart, 20.0);
+}
+
 }  // namespace
 }  // namespace st::track
