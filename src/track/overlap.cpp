@@ -243,6 +243,15 @@ void OutlineTemplate::build(const FrameMask& mask, int cls, const Rect& blobBox,
     buildFromEdges(scratch, blobBox, centre);
 }
 
+void OutlineTemplate::buildFromEdges(std::span<const EdgePoint> edges, Point2 centre) {
+    int x0 = edges.front().x, y0 = edges.front().y, x1 = x0, y1 = y0;
+    for (const EdgePoint& e : edges) {
+        x0 = std::min<int>(x0, e.x), y0 = std::min<int>(y0, e.y);
+        x1 = std::max<int>(x1, e.x), y1 = std::max<int>(y1, e.y);
+    }
+    buildFromEdges(edges, Rect{x0, y0, x1 - x0 + 1, y1 - y0 + 1}, centre);
+}
+
 void OutlineTemplate::buildFromEdges(std::span<const EdgePoint> scratch, const Rect& blobBox, Point2 centre) {
     const int t = int(std::ceil(kTruncation));
     box_ = inflate(blobBox, t + 1);

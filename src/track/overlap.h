@@ -122,8 +122,8 @@ public:
     // is the target's centroid that frame.
     void build(const FrameMask& mask, int cls, const Rect& blobBox, Point2 centre,
                std::vector<EdgePoint>& scratch);
-    // From given edge pixels (those of its outline found inside a merge): `box` bounds them.
-    void buildFromEdges(std::span<const EdgePoint> edges, const Rect& box, Point2 centre);
+    // From given edge pixels (those of its outline found inside a merge), not empty.
+    void buildFromEdges(std::span<const EdgePoint> edges, Point2 centre);
     int edgeCount() const { return edgeCount_; }
     // Truncated distance of image point (x, y) to the outline shifted by (dx, dy).
     float distance(int x, int y, int dx, int dy) const {
@@ -144,6 +144,9 @@ public:
     const Rect& box() const { return box_; }
 
 private:
+    // `box` bounds the edges.
+    void buildFromEdges(std::span<const EdgePoint> edges, const Rect& box, Point2 centre);
+
     std::vector<float> dist_;
     Rect box_;
     Point2 centre_;

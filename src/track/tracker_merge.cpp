@@ -2,7 +2,6 @@
 // target found by its outline with boundary elimination, stacked targets and the
 // cross / oppose rule, hidden ones carried on their own path.
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
 
 #include "track/tracker_impl.h"
@@ -282,15 +281,10 @@ void Tracker::Impl::measureGroup(int j) {
                 const OutlineTemplate& o = t.outline;
                 const OutlineTemplate::Shift at = o.shiftTo(match[a].centre);
                 scratch.clear();
-                int x0 = INT16_MAX, y0 = INT16_MAX, x1 = INT16_MIN, y1 = INT16_MIN;
                 for (const EdgePoint& e : edges)
-                    if (o.distance(e.x, e.y, at) <= 1.5f) {
-                        scratch.push_back(e);
-                        x0 = std::min<int>(x0, e.x), y0 = std::min<int>(y0, e.y);
-                        x1 = std::max<int>(x1, e.x), y1 = std::max<int>(y1, e.y);
-                    }
+                    if (o.distance(e.x, e.y, at) <= 1.5f) scratch.push_back(e);
                 if (!scratch.empty() && double(scratch.size()) <= 1.1 * o.edgeCount())
-                    t.outline.buildFromEdges(scratch, Rect{x0, y0, x1 - x0 + 1, y1 - y0 + 1}, match[a].centre);
+                    t.outline.buildFromEdges(scratch, match[a].centre);
             }
             accept(t, match[a].centre, float(0.4 + 0.5 * match[a].support), true);
         } else if (t.outline.valid() && n == 1 && own[a] >= config.minOwnSupport) {
