@@ -273,7 +273,14 @@ struct Tracker::Impl {
     bool findSliver(TargetTrack& t, Point2 from, size_t n, Point2& at);
     // A piece of a target hidden in `merge` showing apart from it (cut off by something
     // not of its colour): an unclaimed blob its outline matches near its prediction.
-    bool findPiece(TargetTrack& t, const Blob& merge, Point2& at);
+    bool findPiece(const TargetTrack& t, const Blob& merge, Point2& at);
+    // Its outline matched on `edges` within a few pixels of `from`, by at least
+    // minSliverEdges of its edge pixels: a part of it showing (slivers, pieces).
+    bool sliverMatch(const TargetTrack& t, std::span<const EdgePoint> edges, Point2 from, double pull,
+                     OutlineMatch& m) const;
+    // `p` is where it could have got to: within `near`, its largest recent motion and 2 px
+    // of its prediction (stacking, ties in explaining away).
+    bool couldReach(const TargetTrack& t, Point2 p, double near) const;
     // The path a hidden target is carried on (fitPath of its measurements).
     PathFit pathOf(const TargetTrack& t) const;
     void resetTarget(TargetTrack& t, Point2 p, double area);

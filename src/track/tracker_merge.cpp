@@ -12,6 +12,7 @@ namespace {
 constexpr double kOutlinePull = 0.05;  // matchOutline's default: a weak pull towards the prediction
 constexpr double kSupportTie = 0.02;  // supports this close are alike (edge counts differ by a pixel or so)
 constexpr double kStillSpeed = 0.5;  // pixels per frame: a standing target's centroid jitter
+constexpr int kSliverReach = 6;      // pixels from where a sliver or a piece is looked for
 }  // namespace
 
 void Tracker::Impl::measureGroup(int j) {
@@ -119,12 +120,9 @@ void Tracker::Impl::measureGroup(int j) {
         // (at least `minSupport`) is found and takes the edge pixels its outline explains.
         std::array<uint8_t, Associator::kMaxClusterTargets> eligible;
         eligible.fill(1);
-        // Found no farther from its prediction than half its radius, its largest recent
-        // motion and 2 px: where it could have got to.
         auto withinReach = [&](size_t a) {
             const TargetTrack& t = targets[size_t(members[a])];
-            return std::hypot(match[a].centre.x - t.predicted.x, match[a].centre.y - t.predicted.y) <=
-                   0.5 * t.radius + std::hypot(t.reach.x, t.reach.y) + 2;
+            return couldReach(t, match[a].centre, 0.5 * t.radius);
         };
         auto explainAway = [&](double minSupport, bool rematchFirst, double pull) {
             for (size_t round = 0; round < n; ++round) {
@@ -139,9 +137,10 @@ void Tracker::Impl::measureGroup(int j) {
                     // Of two supported alike (one outline explaining the same edges), one
                     // found where it could have got to first.
                     bool better = pick < 0 || own[a] > own[size_t(pick)];
-                    if (config.reachableOnTie && pick >= 0 && std::abs(own[a] - own[size_t(pick)]) <= kSupportTie &&
-                        withinReach(a) != withinReach(size_t(pick)))
-                        better = withinReach(a);
+                    if (config.reachableOnTie && pick >= 0 && std::abs(own[a] - own[size_t(pick)]) <= kSupportTie) {
+                        const bool reachable = withinReach(a);
+                        if (reachable != withinReach(size_t(pick))) better = reachable;
+                    }
                     if (better) pick = int(a);
                 }
                 if (pick < 0 || own[size_t(pick)] < minSupport) break;
@@ -218,13 +217,9 @@ void Tracker::Impl::measureGroup(int j) {
             const double near = 0.5 * std::min(t.radius, targets[size_t(members[p])].radius);
             if (!done[p] || std::hypot(first[a].centre.x - first[p].centre.x, first[a].centre.y - first[p].centre.y) >= near)
                 continue;
-            // ... and only if it could have got there: its prediction within that and its
-            // largest recent motion (and a little) of the one found. A standing target whose
-            // outline, searched a few pixels about it, reached a passer's edges is not on it.
-            const double motion = std::hypot(t.reach.x, t.reach.y);
-            if (config.stackWithinReach &&
-                std::hypot(t.predicted.x - match[p].centre.x, t.predicted.y - match[p].centre.y) > near + motion + 2)
-                continue;
+            // ... and only if it could have got there. A standing target whose outline,
+            // searched a few pixels about it, reached a passer's edges is not on it.
+            if (config.stackWithinReach && !couldReach(t, match[p].centre, near)) continue;
             stackedOn[a] = int(p);
         }
     }
@@ -398,7 +393,18 @@ PathFit Tracker::Impl::pathOf(const TargetTrack& t) const {
     return fit;
 }
 
-bool Tracker::Impl::findPiece(TargetTrack& t, const Blob& merge, Point2& at) {
+bool Tracker::Impl::couldReach(const TargetTrack& t, Point2 p, double near) const {
+    return std::hypot(p.x - t.predicted.x, p.y - t.predicted.y) <= near + std::hypot(t.reach.x, t.reach.y) + 2;
+}
+
+bool Tracker::Impl::sliverMatch(const TargetTrack& t, std::span<const EdgePoint> edges, Point2 from, double pull,
+                                OutlineMatch& m) const {
+    m = matchOutline(t.outline, edges, from, kSliverReach, pull);
+    return m.support * t.outline.edgeCount() >= config.minSliverEdges &&
+           std::hypot(m.centre.x - from.x, m.centre.y - from.y) < kSliverReach;
+}
+
+bool Tracker::Impl::findPiece(const TargetTrack& t, const Blob& merge, Point2& at) {
     // The associator puts a target whose centre is hidden with the blob its prediction
     // lies in: a piece of it beside that blob (cut off by a leg) costs it more, being far
     // smaller than it and centred off it. Matched like a sliver, with as many edges.
@@ -411,10 +417,8 @@ bool Tracker::Impl::findPiece(TargetTrack& t, const Blob& merge, Point2& at) {
         if (distanceToBox(t.predicted, p.bbox) > t.radius) continue;
         pieceEdges.clear();
         collectEdges(mask, p.cls, inflate(p.bbox, 1), pieceEdges);
-        const OutlineMatch m = matchOutline(t.outline, pieceEdges, t.predicted, 6);
-        if (m.support * t.outline.edgeCount() < config.minSliverEdges ||
-            std::hypot(m.centre.x - t.predicted.x, m.centre.y - t.predicted.y) >= 6)
-            continue;
+        OutlineMatch m;
+        if (!sliverMatch(t, pieceEdges, t.predicted, kOutlinePull, m)) continue;
         if (best < 0 || m.support > bestMatch.support) {
             best = int(j);
             bestMatch = m;
@@ -432,11 +436,8 @@ bool Tracker::Impl::findSliver(TargetTrack& t, Point2 from, size_t n, Point2& at
     // path along it; the path is fitted again with it (weighted less than a whole
     // view), so that a target braking behind the others (oppose) is seen to stop.
     // (Not on an outline cut by the frame's edge: a part of a part says little.)
-    if (n < 2 || !t.outlineWhole || ownEdges[0].empty()) return false;
-    const OutlineMatch m = matchOutline(t.outline, ownEdges[0], from, 6, 0.3);
-    if (m.support * t.outline.edgeCount() < config.minSliverEdges ||
-        std::hypot(m.centre.x - from.x, m.centre.y - from.y) >= 6)
-        return false;
+    OutlineMatch m;
+    if (n < 2 || !t.outlineWhole || ownEdges[0].empty() || !sliverMatch(t, ownEdges[0], from, 0.3, m)) return false;
     if (config.sliverRefit) {
         t.measured.push(frameIndex, m.centre, 0.7);
         t.hiddenPath = pathOf(t);
